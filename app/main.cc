@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "app/workflow_commands.h"
 #include "core/error.h"
 #include "io/recording.h"
 #include "sessions/asset_generation.h"
@@ -130,6 +131,9 @@ int Run(int argc, char** argv) {
   synth_cmd->add_flag("!--no-object-tracking", synth.track_objects,
                       "Objects only before/after the task (the Version 1 system, §3.1)");
   synth_cmd->add_option("--name", synth.name, "Recording name (default: the file's stem)");
+  synth_cmd->add_option("--scenario", synth.scenario,
+                        "A bundled scenario instead of random subtasks: chapter8_peg_insertion (Kang §8.2) or "
+                        "four_task_screw");
 
   std::string render_recording, render_out, render_renderer = "egl", render_camera = "iso";
   int render_frame = -1;
@@ -167,12 +171,15 @@ int Run(int argc, char** argv) {
   assets_cmd->add_option("--assets", assets.out_dir, "Assets folder to write into (e.g. assets)")
       ->required();
 
+  const auto workflow = pbd::app::AddWorkflowCommands(&app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
 
+  if (const int code = pbd::app::RunWorkflowCommand(*workflow); code >= 0) return code;
   if (info_cmd->parsed()) {
     const pbd::RecordingLoadOptions options = info.load.ToLoadOptions();
     const pbd::RecordingInfo result = pbd::CalcRecordingInfo(info.recording, options);

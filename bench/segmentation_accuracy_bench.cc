@@ -25,7 +25,11 @@ struct Tally {
   int detected = 0, correct_frame = 0, correct_time = 0;  // detected breakpoints near a true one
   double err_frames = 0, err_s = 0;
   int err_count = 0;
+  int correct_flagged = 0, wrong = 0, wrong_flagged = 0;  // low_confidence of the found breakpoints
   void Add(const Tally& o) {
+    correct_flagged += o.correct_flagged;
+    wrong += o.wrong;
+    wrong_flagged += o.wrong_flagged;
     demos += o.demos;
     demos_correct += o.demos_correct;
     demos_right_n += o.demos_right_n;
@@ -80,8 +84,17 @@ Tally Score(const MotionProfiles& mp, const std::vector<int>& truth, const Segme
   for (size_t j = 0; j < got.size(); ++j) {
     ++t.detected;
     const int i = Nearest(truth, j % 2, got[j]);
-    if (i < 0) continue;
+    if (i < 0) {
+      ++t.wrong;
+      t.wrong_flagged += seg.breakpoints[j].low_confidence ? 1 : 0;
+      continue;
+    }
     t.correct_frame += std::abs(truth[static_cast<size_t>(i)] - got[j]) <= 1 ? 1 : 0;
+    const bool right = dt(truth[static_cast<size_t>(i)], got[j]) <= kTimeTolerance;
+    const bool flagged = seg.breakpoints[j].low_confidence;
+    t.correct_flagged += right && flagged ? 1 : 0;
+    t.wrong += right ? 0 : 1;
+    t.wrong_flagged += !right && flagged ? 1 : 0;
     t.correct_time += dt(truth[static_cast<size_t>(i)], got[j]) <= kTimeTolerance ? 1 : 0;
   }
   t.demos_correct = all ? 1 : 0;
@@ -115,11 +128,13 @@ Tally RunOne(double rate, double noise, int subtasks, std::uint32_t seed) {
 double Ratio(int a, int b) { return b > 0 ? static_cast<double>(a) / b : std::numeric_limits<double>::quiet_NaN(); }
 
 void PrintRow(const char* label, double rate, const Tally& t) {
-  std::printf("| %s | %g Hz | %d | %.1f %% | %.1f %% | %.1f %% | %.1f %% | %.2f | %.3f | %.1f %% |\n", label, rate,
+  std::printf("| %s | %g Hz | %d | %.1f %% | %.1f %% | %.1f %% | %.1f %% | %.2f | %.3f | %.1f %% | %.1f %% | %d / %d |\n",
+              label, rate,
               t.demos, 100 * Ratio(t.found_frame, t.truth), 100 * Ratio(t.correct_frame, t.detected),
               100 * Ratio(t.found_time, t.truth), 100 * Ratio(t.correct_time, t.detected),
               t.err_count > 0 ? t.err_frames / t.err_count : 0.0, t.err_count > 0 ? t.err_s / t.err_count : 0.0,
-              100 * Ratio(t.demos_correct, t.demos));
+              100 * Ratio(t.demos_correct, t.demos), 100 * Ratio(t.correct_flagged, t.correct_time),
+              t.wrong_flagged, t.wrong);
   std::fflush(stdout);
 }
 
@@ -146,7 +161,8 @@ void BM_SegmentationAccuracy(benchmark::State& state) {
   state.counters["mae_frames"] = all.err_count > 0 ? all.err_frames / all.err_count : 0.0;
   state.counters["demos_correct"] = Ratio(all.demos_correct, all.demos);
   std::printf("\n| noise | rate | demos | recall ±1 frame | precision ±1 frame | recall ±0.22 s | precision ±0.22 s "
-              "| MAE (frames) | MAE (s) | demos all within ±1 |\n|---|---|---|---|---|---|---|---|---|---|\n");
+              "| MAE (frames) | MAE (s) | demos all within ±1 | right (±0.22 s) flagged | wrong flagged / wrong |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   const char* labels[] = {"0.5×", "1× (default)", "2× + drops + drift"};
   for (int level = 0; level < 3; ++level) PrintRow(labels[level], rate, by_noise[level]);
   PrintRow("all", rate, all);
@@ -154,7 +170,7 @@ void BM_SegmentationAccuracy(benchmark::State& state) {
 BENCHMARK(BM_SegmentationAccuracy)->Arg(15)->Arg(45)->Arg(50)->Arg(300)->Arg(1200)->Iterations(1)->Unit(benchmark::kSecond);
 
 // Speed and growth: profiles + FindSegmentation of an N-task (default noise, all kinds) at 4.5 Hz
-// (N = 20 is ~430 frames, near the Version 2 system's 500-frame limit, §6.6) and at 120 Hz.
+// (N = 23 is ~500 frames, the Version 2 system's limit, §6.6) and at 120 Hz.
 void ProfileAndSegment(benchmark::State& state, double rate) {
   RandomTaskOptions o;
   o.subtasks = static_cast<int>(state.range(0));
@@ -175,12 +191,12 @@ void ProfileAndSegment(benchmark::State& state, double rate) {
 }
 void BM_ProfileAndSegment4_5Hz(benchmark::State& state) { ProfileAndSegment(state, 4.5); }
 void BM_ProfileAndSegment120Hz(benchmark::State& state) { ProfileAndSegment(state, 120); }
-BENCHMARK(BM_ProfileAndSegment4_5Hz)->Arg(1)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ProfileAndSegment120Hz)->Arg(1)->Arg(2)->Arg(4)->Arg(6)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProfileAndSegment4_5Hz)->Arg(1)->Arg(5)->Arg(10)->Arg(20)->Arg(23)->Arg(40)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProfileAndSegment120Hz)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond);
 
-// The 20,000-frame, 40-subtask recording (120 Hz, about 3 minutes): profiles and the candidates H0
-// (the full search is out of reach at this K; docs/performance.md says why).
-void BM_ProfileAndCandidates40Task120Hz(benchmark::State& state) {
+// The 20,000-frame, 40-subtask recording (120 Hz, about 3 minutes): profiles + the full
+// FindSegmentation (runner-up and per-breakpoint confidence included), and profiles alone.
+void BM_ProfileAndSegment40Task120Hz(benchmark::State& state) {
   RandomTaskOptions o;
   o.subtasks = 40;
   o.kinds = {ManipulationKind::kPickAndPlace, ManipulationKind::kInsert, ManipulationKind::kScrew};
@@ -188,16 +204,23 @@ void BM_ProfileAndCandidates40Task120Hz(benchmark::State& state) {
   o.track_objects = false;
   const SynthesizedTask task = MakeTaskDemonstration(MakeRandomTaskParams(o));
   const HandModel model = HandModel::Make(task.demo.hand);
+  const bool segment = state.range(0) != 0;
   size_t candidates = 0;
+  int found = 0;
   for (auto _ : state) {
     const MotionProfiles mp = CalcMotionProfiles(task.demo, model);
-    candidates = FindCandidateBreakpoints(mp).size();
-    benchmark::DoNotOptimize(candidates);
+    if (segment) {
+      const SegmentationResult r = FindSegmentation(mp);
+      candidates = r.candidates.size();
+      found = r.best.num_subtasks;
+    }
+    benchmark::DoNotOptimize(mp.speed.data());
   }
   state.counters["frames"] = static_cast<double>(task.demo.frames.size());
   state.counters["candidates"] = static_cast<double>(candidates);
+  state.counters["subtasks_found"] = found;
 }
-BENCHMARK(BM_ProfileAndCandidates40Task120Hz)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProfileAndSegment40Task120Hz)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace pbd

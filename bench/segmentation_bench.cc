@@ -70,7 +70,7 @@ void BM_FastSearch(benchmark::State& state) {
     benchmark::DoNotOptimize(r.best.objective);
   }
 }
-BENCHMARK(BM_FastSearch)->DenseRange(6, 18, 4)->Arg(24)->Arg(32)->Arg(48)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FastSearch)->DenseRange(6, 18, 4)->Arg(24)->Arg(32)->Arg(48)->Arg(64)->Unit(benchmark::kMillisecond);
 
 void BM_ExhaustiveSearch(benchmark::State& state) {
   const MotionProfiles mp = MakeSeries(4);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Cholesky>
 #include <Eigen/SVD>
 
 #include "core/error.h"
@@ -94,6 +95,37 @@ std::vector<Eigen::Vector3d> CalcVelocity(const std::vector<double>& t,
   return v;
 }
 
+std::vector<Eigen::Vector3d> CalcVelocity(const std::vector<double>& t,
+                                          const std::vector<Eigen::Vector3d>& p, double window_s) {
+  std::vector<Eigen::Vector3d> v = CalcVelocity(t, p);
+  if (!(window_s > 0)) return v;
+  const size_t n = t.size();
+  const double h = 0.5 * window_s;
+  size_t lo = 0, hi = 0;
+  for (size_t i = 0; i < n; ++i) {
+    while (t[i] - t[lo] > h + 1e-12) ++lo;
+    if (hi < i) hi = i;
+    while (hi + 1 < n && t[hi + 1] - t[i] <= h + 1e-12) ++hi;
+    const size_t first = std::min(lo, i > 0 ? i - 1 : 0);
+    const size_t last = std::max(hi, std::min(i + 1, n - 1));
+    if (last - first + 1 <= 3) continue;  // two or three samples: the difference formulas above
+    // Local quadratic least squares in x = (t_j − t_i)/s (scaled for conditioning): p ≈ c0 + c1 x + c2 x²,
+    // velocity = c1 / s. Savitzky–Golay on the actual timestamps.
+    const double s = std::max(t[last] - t[i], t[i] - t[first]);
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d B = Eigen::Matrix3d::Zero();  // rows: basis, columns: coordinates
+    for (size_t j = first; j <= last; ++j) {
+      const double x = (t[j] - t[i]) / s;
+      const Eigen::Vector3d phi(1.0, x, x * x);
+      A += phi * phi.transpose();
+      B += phi * p[j].transpose();
+    }
+    const Eigen::Matrix3d C = A.ldlt().solve(B);
+    v[i] = C.row(1).transpose() / s;
+  }
+  return v;
+}
+
 std::vector<double> NormalizeToMaxOne(const std::vector<double>& v) {
   double max = -std::numeric_limits<double>::infinity();
   for (double x : v) {
@@ -145,7 +177,7 @@ MotionProfiles CalcMotionProfiles(const Demonstration& demo, const HandModel& mo
     }
   }
   CheckTimes(t, params.min_time_step, where);
-  const std::vector<Eigen::Vector3d> v_WH = CalcVelocity(t, p_WH);
+  const std::vector<Eigen::Vector3d> v_WH = CalcVelocity(t, p_WH, params.velocity_window_s);
 
   std::vector<double> speed(n), area(n);
   MotionProfiles out;

@@ -40,13 +40,20 @@ double CalcHeronArea(double a, double b, double c);
 struct MotionProfileParams {
   /// Smallest time step (s) between frames accepted; frames must be strictly increasing in time.
   double min_time_step = 1e-6;
+  /// Time window (s) of the hand-velocity derivative (CalcVelocity with a window): a local
+  /// least-squares quadratic over the samples within ±window/2 of each frame, and never fewer than
+  /// the frame's two neighbours. Defined in seconds so the speed's noise floor is the same at every
+  /// sampling rate; at ≤ 5 Hz (samples ≥ 0.2 s apart) it is the three-point difference.
+  /// ≤ 0: always the three-point difference.
+  double velocity_window_s = 0.2;
 };
 
 /// Per-frame motion profiles. Vectors all have one entry per frame.
 struct MotionProfiles {
   std::vector<double> t;                          // s
-  /// Hand speed (m/s): speed of the palm (hand-frame H) origin in world, |d p_WH / dt| by
-  /// second-order central differences on the actual timestamps (one-sided at the ends).
+  /// Hand speed (m/s): speed of the palm (hand-frame H) origin in world, |d p_WH / dt| by the
+  /// windowed derivative of CalcVelocity (MotionProfileParams::velocity_window_s) on the actual
+  /// timestamps.
   std::vector<double> speed;
   std::vector<double> area;                       // fingertip polygon area (m²)
   std::vector<double> volume_sweep_rate;          // area × speed (m³/s), Kang §4.4.2
@@ -88,6 +95,14 @@ MotionProfiles MakeMotionProfilesFromSeries(const std::vector<double>& t,
 /// t.size() == p.size() ≥ 2 (throws InputError otherwise).
 std::vector<Eigen::Vector3d> CalcVelocity(const std::vector<double>& t,
                                           const std::vector<Eigen::Vector3d>& p);
+
+/// Hand velocity (m/s) over a time window (s): at each sample the derivative at its own time of the
+/// least-squares quadratic through the samples within ±window_s/2 of it, always including its
+/// neighbours; where that makes at most three samples the formulas above are used unchanged (the
+/// three-point difference, one-sided at the ends). Uneven steps and dropped samples use the actual
+/// times. window_s ≤ 0 is the three-point version. Throws InputError as above.
+std::vector<Eigen::Vector3d> CalcVelocity(const std::vector<double>& t,
+                                          const std::vector<Eigen::Vector3d>& p, double window_s);
 
 /// A copy of `v` divided by its largest finite value (unchanged when that is not positive).
 std::vector<double> NormalizeToMaxOne(const std::vector<double>& v);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <unordered_map>
 
 #include <Eigen/Dense>
 
@@ -99,25 +100,29 @@ double FitGaussianRootSse(const std::vector<double>& u, const std::vector<double
   }
   Eigen::Vector3d theta(y[static_cast<size_t>(arg)], mu,
                         std::log(std::clamp(std::sqrt(var / sw), 0.05, 2.0)));
-  auto sse_of = [&](const Eigen::Vector3d& th) {
+  // SSE at th; the Gaussian's values are kept in *g for the next Jacobian (one exp per sample).
+  std::vector<double> g_cur(static_cast<size_t>(n)), g_next(static_cast<size_t>(n));
+  auto sse_of = [&](const Eigen::Vector3d& th, std::vector<double>* g) {
     const double s = std::exp(th[2]);
     double e = 0;
     for (int i = 0; i < n; ++i) {
       const double d = (u[static_cast<size_t>(i)] - th[1]) / s;
-      const double r = th[0] * std::exp(-0.5 * d * d) - y[static_cast<size_t>(i)];
+      const double gi = std::exp(-0.5 * d * d);
+      (*g)[static_cast<size_t>(i)] = gi;
+      const double r = th[0] * gi - y[static_cast<size_t>(i)];
       e += r * r;
     }
     return e;
   };
-  double sse = sse_of(theta);
+  double sse = sse_of(theta, &g_cur);
   double lambda = 1e-3;
-  for (int iter = 0; iter < 100 && lambda < 1e12; ++iter) {
+  for (int iter = 0; iter < 30 && lambda < 1e12; ++iter) {
     Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
     Eigen::Vector3d Jtr = Eigen::Vector3d::Zero();
     const double s = std::exp(theta[2]);
     for (int i = 0; i < n; ++i) {
       const double d = (u[static_cast<size_t>(i)] - theta[1]) / s;
-      const double e = std::exp(-0.5 * d * d);
+      const double e = g_cur[static_cast<size_t>(i)];
       const double r = theta[0] * e - y[static_cast<size_t>(i)];
       const Eigen::Vector3d J(e, theta[0] * e * d / s, theta[0] * e * d * d);
       JtJ += J * J.transpose();
@@ -130,13 +135,14 @@ double FitGaussianRootSse(const std::vector<double>& u, const std::vector<double
       Eigen::Vector3d step = A.ldlt().solve(-Jtr);
       Eigen::Vector3d next = theta + step;
       next[2] = std::clamp(next[2], -8.0, 4.0);
-      const double next_sse = step.allFinite() ? sse_of(next) : kInf;
+      const double next_sse = step.allFinite() ? sse_of(next, &g_next) : kInf;
       if (next_sse < sse) {
         const double gain = sse - next_sse;
         theta = next;
         sse = next_sse;
+        g_cur.swap(g_next);
         lambda = std::max(lambda / 3.0, 1e-12);
-        accepted = gain > 1e-13 * sse;
+        accepted = gain > 1e-8 * sse;  // relative SSE change below 1e-8: converged
         break;
       }
       lambda *= 4.0;
@@ -150,6 +156,7 @@ double FitGaussianRootSse(const std::vector<double>& u, const std::vector<double
 struct IntervalStats {
   bool valid_pregrasp = false;
   bool valid_manipulation = false;
+  bool sized_pregrasp = false;  // passes the pregrasp size / span bounds (the fit not yet checked)
   double peak_vsr = 0;
   double mean_vsr = 0;
   double mean_area = 0;
@@ -158,63 +165,116 @@ struct IntervalStats {
   double g = 0;  // F_VSR · F_VSR · M_APA / M_VSR (the first and last pregrasp phase's D_0, D_{N_M+1})
 };
 
-// Interval statistics for boundaries B (frames; B[0] = −1 the virtual start, B.back() = n the end),
-// computed once per boundary pair on the normalised profiles.
+// Range maximum in O(1) after O(n log n) preparation (a sparse table).
+class RangeMax {
+ public:
+  explicit RangeMax(const std::vector<double>& x) {
+    levels_.push_back(x);
+    for (size_t w = 1; 2 * w <= x.size(); w *= 2) {
+      const std::vector<double>& prev = levels_.back();
+      std::vector<double> next(x.size() - 2 * w + 1);
+      for (size_t i = 0; i < next.size(); ++i) next[i] = std::max(prev[i], prev[i + w]);
+      levels_.push_back(std::move(next));
+    }
+  }
+  double Max(int first, int last) const {  // inclusive, first ≤ last
+    const unsigned len = static_cast<unsigned>(last - first + 1);
+    int k = 0;
+    while ((2u << k) <= len) ++k;
+    const std::vector<double>& l = levels_[static_cast<size_t>(k)];
+    return std::max(l[static_cast<size_t>(first)], l[static_cast<size_t>(last - (1 << k) + 1)]);
+  }
+
+ private:
+  std::vector<std::vector<double>> levels_;
+};
+
+// Interval statistics for boundaries B (frames; B[0] = −1 the virtual start, B.back() = n the end)
+// on the normalised profiles: peaks, means and sizes in O(1) (prefix sums, sparse tables), the
+// Gaussian fits of condition 4 computed once per pregrasp interval on first use.
 class IntervalTable {
  public:
   IntervalTable(const MotionProfiles& p, std::vector<int> boundaries, const SegmentationParams& params)
-      : t_(p.t), boundaries_(std::move(boundaries)), params_(params) {
-    vsr_ = NormalizeToMaxOne(p.volume_sweep_rate);
-    area_ = NormalizeToMaxOne(p.area);
-    const size_t m = boundaries_.size();
-    cache_.resize(m * m);
-    done_.assign(m * m, 0);
+      : t_(p.t),
+        vsr_(NormalizeToMaxOne(p.volume_sweep_rate)),
+        area_(NormalizeToMaxOne(p.area)),
+        boundaries_(std::move(boundaries)),
+        params_(params),
+        max_vsr_(Finite(vsr_)),
+        max_area_(Finite(area_)) {
+    const size_t n = t_.size();
+    sum_vsr_.assign(n + 1, 0.0);
+    sum_area_.assign(n + 1, 0.0);
+    bad_.assign(n + 1, 0);
+    for (size_t i = 0; i < n; ++i) {
+      const bool ok = std::isfinite(vsr_[i]) && std::isfinite(area_[i]);
+      sum_vsr_[i + 1] = sum_vsr_[i] + (ok ? vsr_[i] : 0.0);
+      sum_area_[i + 1] = sum_area_[i] + (ok ? area_[i] : 0.0);
+      bad_[i + 1] = bad_[i] + (ok ? 0 : 1);
+    }
   }
 
   int num_boundaries() const { return static_cast<int>(boundaries_.size()); }
   bool area_condition() const { return params_.manipulation_area_below_reach; }
+  double area_margin() const { return params_.manipulation_area_margin; }
   int frame(int index) const { return boundaries_[static_cast<size_t>(index)]; }
-
-  const IntervalStats& Get(int a, int b) {
-    const size_t key = static_cast<size_t>(a) * boundaries_.size() + static_cast<size_t>(b);
-    if (!done_[key]) {
-      cache_[key] = Compute(boundaries_[static_cast<size_t>(a)], boundaries_[static_cast<size_t>(b)]);
-      done_[key] = 1;
-    }
-    return cache_[key];
+  double Time(int frame) const { return t_[static_cast<size_t>(frame)]; }
+  // Span (s) between boundaries a and b (the recording's ends for the virtual start and end).
+  double Span(int a, int b) const {
+    const int n = static_cast<int>(t_.size());
+    return t_[static_cast<size_t>(std::min(frame(b), n - 1))] - t_[static_cast<size_t>(std::max(frame(a), 0))];
   }
 
- private:
-  IntervalStats Compute(int fa, int fb) const {
+  // The phase-length bounds (span in s, candidates strictly inside), monotone in b.
+  bool PregraspBoundOk(int a, int b) const {
+    return (!(params_.max_pregrasp_s > 0) || Span(a, b) <= params_.max_pregrasp_s) &&
+           (params_.max_pregrasp_candidates < 0 || b - a - 1 <= params_.max_pregrasp_candidates);
+  }
+  bool ManipulationBoundOk(int a, int b) const {
+    return (!(params_.max_manipulation_s > 0) || Span(a, b) <= params_.max_manipulation_s) &&
+           (params_.max_manipulation_candidates < 0 || b - a - 1 <= params_.max_manipulation_candidates);
+  }
+
+  // Peaks, means and size validity, no fit.
+  IntervalStats Cheap(int a, int b) const {
     IntervalStats s;
-    const int n = static_cast<int>(t_.size());
+    const int fa = frame(a), fb = frame(b);
     const int first = fa + 1, last = fb - 1;
     const int count = last - first + 1;
     if (count < 1) return s;
-    const double span = t_[static_cast<size_t>(std::min(fb, n - 1))] - t_[static_cast<size_t>(std::max(fa, 0))];
-    std::vector<double> u, yv, ya;
-    u.reserve(static_cast<size_t>(count));
-    double peak = -kInf, peak_a = -kInf, sv = 0, sa = 0;
-    const double t0 = t_[static_cast<size_t>(first)];
-    const double dur = count > 1 ? t_[static_cast<size_t>(last)] - t0 : 1.0;
-    for (int i = first; i <= last; ++i) {
-      const double v = vsr_[static_cast<size_t>(i)], ar = area_[static_cast<size_t>(i)];
-      if (!std::isfinite(v) || !std::isfinite(ar)) return s;  // a NaN frame cannot be in any phase
-      peak = std::max(peak, v);
-      peak_a = std::max(peak_a, ar);
-      sv += v;
-      sa += ar;
-      u.push_back((t_[static_cast<size_t>(i)] - t0) / dur);
-      yv.push_back(v);
-      ya.push_back(ar);
-    }
-    s.peak_vsr = peak;
-    s.mean_vsr = sv / count;
-    s.mean_area = sa / count;
-    s.peak_area = peak_a;
-    s.valid_manipulation =
-        count >= params_.min_manipulation_frames && span >= params_.min_manipulation_s;
-    if (count >= params_.min_pregrasp_frames && span >= params_.min_pregrasp_s && s.mean_vsr > 0) {
+    if (bad_[static_cast<size_t>(last) + 1] != bad_[static_cast<size_t>(first)]) return s;  // a NaN frame
+    const double span = Span(a, b);
+    s.peak_vsr = max_vsr_.Max(first, last);
+    s.peak_area = max_area_.Max(first, last);
+    s.mean_vsr = (sum_vsr_[static_cast<size_t>(last) + 1] - sum_vsr_[static_cast<size_t>(first)]) / count;
+    s.mean_area = (sum_area_[static_cast<size_t>(last) + 1] - sum_area_[static_cast<size_t>(first)]) / count;
+    s.valid_manipulation = count >= params_.min_manipulation_frames && span >= params_.min_manipulation_s &&
+                           ManipulationBoundOk(a, b);
+    s.sized_pregrasp = count >= params_.min_pregrasp_frames && span >= params_.min_pregrasp_s &&
+                       PregraspBoundOk(a, b) && s.mean_vsr > 0;
+    return s;
+  }
+
+  // Everything, with the fits of a pregrasp-sized interval (cached).
+  const IntervalStats& Get(int a, int b) {
+    const std::uint64_t key = (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
+    auto it = cache_.find(key);
+    if (it != cache_.end()) return it->second;
+    IntervalStats s = Cheap(a, b);
+    if (s.sized_pregrasp) {
+      const int first = frame(a) + 1, last = frame(b) - 1;
+      const int count = last - first + 1;
+      std::vector<double> u, yv, ya;
+      u.reserve(static_cast<size_t>(count));
+      yv.reserve(static_cast<size_t>(count));
+      ya.reserve(static_cast<size_t>(count));
+      const double t0 = t_[static_cast<size_t>(first)];
+      const double dur = count > 1 ? t_[static_cast<size_t>(last)] - t0 : 1.0;
+      for (int i = first; i <= last; ++i) {
+        u.push_back((t_[static_cast<size_t>(i)] - t0) / dur);
+        yv.push_back(vsr_[static_cast<size_t>(i)]);
+        ya.push_back(area_[static_cast<size_t>(i)]);
+      }
       // Kang §4.4.2: F = root of the sum of squared errors of the Gaussian fit (condition 4).
       const double f_vsr = FitGaussianRootSse(u, yv);
       const double f_apa = FitGaussianRootSse(u, ya);
@@ -222,14 +282,25 @@ class IntervalTable {
       s.g = f_vsr * f_vsr * s.mean_area / s.mean_vsr;
       s.valid_pregrasp = std::isfinite(s.f) && std::isfinite(s.g);
     }
-    return s;
+    return cache_.emplace(key, s).first->second;
+  }
+
+ private:
+  static std::vector<double> Finite(const std::vector<double>& x) {
+    std::vector<double> out = x;
+    for (double& v : out) {
+      if (!std::isfinite(v)) v = 0;
+    }
+    return out;
   }
 
   std::vector<double> t_, vsr_, area_;
   std::vector<int> boundaries_;
   SegmentationParams params_;
-  std::vector<IntervalStats> cache_;
-  std::vector<char> done_;
+  RangeMax max_vsr_, max_area_;
+  std::vector<double> sum_vsr_, sum_area_;
+  std::vector<int> bad_;
+  std::unordered_map<std::uint64_t, IntervalStats> cache_;
 };
 
 // Kang §4.4.2 conditions 2 and 3 for one manipulation phase and one adjacent pregrasp phase.
@@ -239,8 +310,8 @@ bool AdjacentOk(const IntervalStats& pregrasp, const IntervalStats& manipulation
 
 // Kang §4.4.2 premise: "during object manipulation, the fingertip polygon area is always less than
 // the peak fingertip polygon area of the reach-object phase just prior to the grasp".
-bool AreaOk(const IntervalStats& reach, const IntervalStats& manipulation, bool enabled) {
-  return !enabled || manipulation.peak_area < reach.peak_area;
+bool AreaOk(const IntervalStats& reach, const IntervalStats& manipulation, bool enabled, double margin) {
+  return !enabled || manipulation.peak_area < (1 - margin) * reach.peak_area;
 }
 
 // E by the D_i terms of §4.4.2 for chosen boundary indices (increasing, excluding start and end);
@@ -263,7 +334,7 @@ double DirectObjective(IntervalTable& table, const std::vector<int>& chosen) {
     I[static_cast<size_t>(i)] = &s;
   }
   for (int i = 2; i <= n_i; i += 2) {
-    if (!AreaOk(*I[static_cast<size_t>(i - 1)], *I[static_cast<size_t>(i)], table.area_condition()) ||
+    if (!AreaOk(*I[static_cast<size_t>(i - 1)], *I[static_cast<size_t>(i)], table.area_condition(), table.area_margin()) ||
         !AdjacentOk(*I[static_cast<size_t>(i - 1)], *I[static_cast<size_t>(i)]) ||
         !AdjacentOk(*I[static_cast<size_t>(i + 1)], *I[static_cast<size_t>(i)])) {
       return kNaN;
@@ -303,70 +374,56 @@ void Offer(const Scored& s, Scored* best, Scored* second) {
   }
 }
 
-// The exact dynamic programme (docs/segmentation.md): per number of chosen breakpoints k, the two
-// cheapest partial sums Σ of interval weights ending in the last interval (a, b); the D_i sum splits
-// into w(P_1) = g + f/2, w(P_j) = f for 1 < j ≤ N, w(D) = g + f/2, and conditions 2–3 only couple
-// adjacent intervals. E = Σ / (N + 2) is then compared across N exactly. Returns the best and the
-// runner-up, skipping boundary index `banned` (−1: none).
+// The exact search (docs/segmentation.md). E = Σ/(N + 2) is a ratio, so Dinkelbach's iteration:
+// for a fixed λ the segmentation minimising Σ − λ(N + 2) is a shortest path whose nodes are the
+// last interval (a, b) and its kind (pregrasp or manipulation) — the D_i sum splits into
+// w(P_1) = g + f/2, w(P_j) = f for 1 < j ≤ N, w(D) = g + f/2, each manipulation adds −λ, and every
+// condition couples only adjacent intervals. Starting from any λ, λ ← E(argmin) decreases strictly
+// until no segmentation has Σ − λ(N + 2) < 0, i.e. λ = min E (finite set, so finitely many steps).
+// Two best paths per node give the two best segmentations for a λ, from which the best one that
+// differs from an excluded one (the runner-up's search) is taken.
 class Dp {
  public:
-  explicit Dp(IntervalTable* table) : table_(*table), m_(table->num_boundaries()) {}
+  explicit Dp(IntervalTable* table) : table_(*table), m_(table->num_boundaries()) {
+    last_p_.assign(static_cast<size_t>(m_), m_ - 1);
+    last_m_.assign(static_cast<size_t>(m_), m_ - 1);
+    // Phase-length bounds: the last boundary c with a span (a, c) within the bound (monotone in c).
+    width_ = 1;
+    for (int a = 0; a < m_; ++a) {
+      int cp = a, cm = a;
+      while (cp + 1 < m_ && table_.PregraspBoundOk(a, cp + 1)) ++cp;
+      while (cm + 1 < m_ && table_.ManipulationBoundOk(a, cm + 1)) ++cm;
+      last_p_[static_cast<size_t>(a)] = cp;
+      last_m_[static_cast<size_t>(a)] = cm;
+      width_ = std::max(width_, std::max(cp, cm) - a);
+    }
+    follow_.assign(static_cast<size_t>(m_) * static_cast<size_t>(width_), 0);
+    cheap_.resize(static_cast<size_t>(m_) * static_cast<size_t>(width_));
+    for (int a = 0; a < m_; ++a) {
+      for (int b = a + 1; b < m_ && b - a <= width_; ++b) cheap_[Index(a, b)] = table_.Cheap(a, b);
+    }
+  }
 
-  void Run(int banned, Scored* best, Scored* second) {
-    const int K = m_ - 2;
-    *best = Scored();
-    *second = Scored();
-    if (K < 2) return;
-    layers_.assign(static_cast<size_t>(K) + 1, std::vector<Entry>());
-    for (auto& layer : layers_) layer.assign(static_cast<size_t>(m_) * static_cast<size_t>(m_), Entry());
-    for (int b = 1; b <= K; ++b) {
-      if (b == banned) continue;
-      const IntervalStats& s = table_.Get(0, b);
-      if (s.valid_pregrasp) Push(&At(1, 0, b), s.g + 0.5 * s.f, 0, 0);
-    }
-    std::vector<Final> finals;
-    for (int k = 1; k <= K; ++k) {
-      const bool last_is_manipulation = (k % 2) == 0;
-      for (int a = 0; a < m_ - 1; ++a) {
-        for (int b = a + 1; b <= K; ++b) {
-          const Entry& e = At(k, a, b);
-          if (e.count == 0) continue;
-          const IntervalStats& prev = table_.Get(a, b);
-          if (last_is_manipulation) {
-            const IntervalStats& depart = table_.Get(b, m_ - 1);
-            if (depart.valid_pregrasp && AdjacentOk(depart, prev)) {
-              for (int r = 0; r < e.count; ++r) {
-                finals.push_back({(e.v[r] + depart.g + 0.5 * depart.f) / (k / 2 + 2), k, a, b, r});
-              }
-            }
-          }
-          if (k == K) continue;
-          for (int c = b + 1; c <= K; ++c) {
-            if (c == banned) continue;
-            const IntervalStats& next = table_.Get(b, c);
-            double add = 0;
-            if (last_is_manipulation) {  // next is a middle pregrasp phase
-              if (!next.valid_pregrasp || !AdjacentOk(next, prev)) continue;
-              add = next.f;
-            } else {  // next is a manipulation phase
-              if (!next.valid_manipulation || !AdjacentOk(prev, next) ||
-                  !AreaOk(prev, next, table_.area_condition())) {
-                continue;
-              }
-            }
-            Entry& target = At(k + 1, b, c);
-            for (int r = 0; r < e.count; ++r) Push(&target, e.v[r] + add, a, r);
-          }
-        }
+  // The best segmentation (order Better) avoiding boundary index `banned` (−1: none) and different
+  // from `*exclude` (nullptr: none); invalid when none exists. λ0: the first λ (any value).
+  Scored Minimize(int banned, const std::vector<int>* exclude, double lambda0) {
+    Scored best;
+    double lambda = lambda0;
+    for (int iter = 0; iter < 1000; ++iter) {
+      Scored top[2];
+      const int found = Solve(lambda, banned, exclude, top);
+      if (found == 0) break;
+      bool improved = false;
+      for (int r = 0; r < found; ++r) {
+        top[r].e = DirectObjective(table_, top[r].chosen);
+        if (!top[r].valid()) continue;
+        if (!best.valid() || top[r].e < best.e) improved = true;
+        if (!best.valid() || Better(top[r], best)) best = top[r];
       }
+      if (!improved) break;
+      lambda = best.e;
     }
-    for (const Final& f : finals) {
-      Scored s;
-      s.e = f.e;
-      if (best->valid() && second->valid() && f.e > second->e) continue;
-      s.chosen = Path(f);
-      Offer(s, best, second);
-    }
+    return best;
   }
 
  private:
@@ -377,14 +434,16 @@ class Dp {
     int count = 0;
   };
   struct Final {
-    double e;
-    int k, a, b, rank;
+    double v = kInf;
+    int a = 0, b = 0, rank = 0;
   };
 
-  Entry& At(int k, int a, int b) {
-    return layers_[static_cast<size_t>(k)][static_cast<size_t>(a) * static_cast<size_t>(m_) +
-                                           static_cast<size_t>(b)];
+  Entry& P(int a, int b) { return p_[Index(a, b)]; }
+  Entry& M(int a, int b) { return mn_[Index(a, b)]; }
+  size_t Index(int a, int b) const {
+    return static_cast<size_t>(a) * static_cast<size_t>(width_) + static_cast<size_t>(b - a - 1);
   }
+
   static void Push(Entry* e, double v, int prev_a, int prev_rank) {
     if (e->count == 0 || v < e->v[0]) {
       e->v[1] = e->v[0];
@@ -401,24 +460,121 @@ class Dp {
       e->count = 2;
     }
   }
+  static void Keep(const Final& f, Final* best3) {  // the three smallest, sorted
+    int i = 3;
+    while (i > 0 && f.v < best3[i - 1].v) --i;
+    if (i == 3) return;
+    for (int j = 2; j > i; --j) best3[j] = best3[j - 1];
+    best3[i] = f;
+  }
+
+  // The segmentation ending in manipulation node (a, b) at rank r (boundary indices, increasing).
   std::vector<int> Path(const Final& f) {
-    std::vector<int> chosen(static_cast<size_t>(f.k));
-    int k = f.k, a = f.a, b = f.b, r = f.rank;
-    while (k >= 1) {
-      chosen[static_cast<size_t>(k - 1)] = b;
-      const Entry& e = At(k, a, b);
+    std::vector<int> rev;
+    int a = f.a, b = f.b, r = f.rank;
+    bool manipulation = true;
+    while (true) {
+      rev.push_back(b);
+      if (!manipulation && a == 0) break;
+      const Entry& e = manipulation ? M(a, b) : P(a, b);
       const int pa = e.prev_a[r], pr = e.prev_rank[r];
       b = a;
       a = pa;
       r = pr;
-      --k;
+      manipulation = !manipulation;
     }
-    return chosen;
+    return std::vector<int>(rev.rbegin(), rev.rend());
+  }
+
+  // Whether a middle pregrasp phase (b, c) has any manipulation (c, d) after it that passes the
+  // cheap conditions (peaks, means, sizes) — else its Gaussian fits are never needed. Memoised.
+  bool CanBeFollowed(int b, int c) {
+    char& memo = follow_[Index(b, c)];
+    if (memo == 0) {
+      memo = 2;
+      const IntervalStats& p = cheap_[Index(b, c)];
+      for (int d = c + 1; d <= std::min(m_ - 2, last_m_[static_cast<size_t>(c)]); ++d) {
+        const IntervalStats& mnp = cheap_[Index(c, d)];
+        if (mnp.valid_manipulation && AdjacentOk(p, mnp) &&
+            AreaOk(p, mnp, table_.area_condition(), table_.area_margin())) {
+          memo = 1;
+          break;
+        }
+      }
+    }
+    return memo == 1;
+  }
+
+  // Up to two best segmentations by Σ − λ(N + 2), skipping `*exclude`; returns how many.
+  int Solve(double lambda, int banned, const std::vector<int>* exclude, Scored* top) {
+    const int K = m_ - 2;
+    if (K < 2) return 0;
+    p_.assign(static_cast<size_t>(m_) * static_cast<size_t>(width_), Entry());
+    mn_.assign(static_cast<size_t>(m_) * static_cast<size_t>(width_), Entry());
+    Final finals[3];
+    for (int b = 1; b <= std::min(K, last_p_[0]); ++b) {
+      if (b == banned) continue;
+      const IntervalStats& s = table_.Get(0, b);
+      if (s.valid_pregrasp) Push(&P(0, b), s.g + 0.5 * s.f - 2 * lambda, 0, 0);
+    }
+    for (int b = 1; b <= K; ++b) {
+      for (int a = std::max(0, b - width_); a < b; ++a) {
+        const Entry& ep = P(a, b);
+        if (ep.count > 0) {
+          const IntervalStats& prev = cheap_[Index(a, b)];
+          for (int c = b + 1; c <= std::min(K, last_m_[static_cast<size_t>(b)]); ++c) {
+            if (c == banned) continue;
+            const IntervalStats& next = cheap_[Index(b, c)];
+            if (!next.valid_manipulation || !AdjacentOk(prev, next) ||
+                !AreaOk(prev, next, table_.area_condition(), table_.area_margin())) {
+              continue;
+            }
+            Entry& target = M(b, c);
+            for (int r = 0; r < ep.count; ++r) Push(&target, ep.v[r] - lambda, a, r);
+          }
+        }
+        const Entry& em = M(a, b);
+        if (em.count == 0) continue;
+        const IntervalStats& prev = cheap_[Index(a, b)];
+        if (last_p_[static_cast<size_t>(b)] == m_ - 1) {  // the depart D
+          const IntervalStats depart_cheap = table_.Cheap(b, m_ - 1);
+          if (depart_cheap.sized_pregrasp && AdjacentOk(depart_cheap, prev)) {
+            const IntervalStats& depart = table_.Get(b, m_ - 1);
+            if (depart.valid_pregrasp) {
+              for (int r = 0; r < em.count; ++r) Keep({em.v[r] + depart.g + 0.5 * depart.f, a, b, r}, finals);
+            }
+          }
+        }
+        for (int c = b + 1; c <= std::min(K, last_p_[static_cast<size_t>(b)]); ++c) {
+          if (c == banned) continue;
+          const IntervalStats& next_cheap = cheap_[Index(b, c)];
+          if (!next_cheap.sized_pregrasp || !AdjacentOk(next_cheap, prev) || !CanBeFollowed(b, c)) continue;
+          const IntervalStats& next = table_.Get(b, c);
+          if (!next.valid_pregrasp) continue;
+          Entry& target = P(b, c);
+          for (int r = 0; r < em.count; ++r) Push(&target, em.v[r] + next.f, a, r);
+        }
+      }
+    }
+    int found = 0;
+    for (const Final& f : finals) {
+      if (!std::isfinite(f.v) || found == 2) continue;
+      std::vector<int> chosen = Path(f);
+      if (exclude != nullptr && chosen == *exclude) continue;
+      top[found].chosen = std::move(chosen);
+      top[found].e = f.v;
+      ++found;
+    }
+    return found;
   }
 
   IntervalTable& table_;
   int m_;
-  std::vector<std::vector<Entry>> layers_;
+  int width_ = 1;
+  std::vector<int> last_p_, last_m_;
+  std::vector<Entry> p_, mn_;
+  std::vector<char> follow_;  // CanBeFollowed: 0 unknown, 1 yes, 2 no
+  std::vector<IntervalStats> cheap_;  // IntervalTable::Cheap of every pair within the width
 };
 
 std::vector<int> Boundaries(int n, const std::vector<int>& frames) {
@@ -446,7 +602,9 @@ void CheckCandidates(int n, const std::vector<int>& candidates, const char* what
 
 // Fills the confidence of each breakpoint from the best alternative without it.
 void FillConfidence(Segmentation* seg, const std::vector<Scored>& alternatives,
-                    const IntervalTable& table, const SegmentationParams& params) {
+                    const IntervalTable& table, const SegmentationParams& params,
+                    const std::vector<int>& candidates, const std::vector<double>& smoothed_speed,
+                    int n_frames) {
   for (size_t j = 0; j < seg->breakpoints.size(); ++j) {
     Breakpoint& bp = seg->breakpoints[j];
     const Scored& alt = alternatives[j];
@@ -464,7 +622,33 @@ void FillConfidence(Segmentation* seg, const std::vector<Scored>& alternatives,
       }
       bp.alternative_frame = nearest;
     }
-    bp.low_confidence = bp.relative_margin < params.low_confidence_margin;
+    // A small margin matters only when the alternative puts the breakpoint in another pause: a
+    // shift within the same rest (closer than stiller_separation_s) is not a weak place.
+    const bool same_rest = bp.alternative_frame >= 0 &&
+                           std::abs(table.Time(bp.alternative_frame) - bp.t) < params.stiller_separation_s;
+    bp.low_confidence = bp.relative_margin < params.low_confidence_margin && !same_rest;
+  }
+  // The stiller-candidate check: candidates strictly between the neighbouring breakpoints.
+  for (size_t j = 0; j < seg->breakpoints.size(); ++j) {
+    Breakpoint& bp = seg->breakpoints[j];
+    const int lo = j > 0 ? seg->breakpoints[j - 1].frame : -1;
+    const int hi = j + 1 < seg->breakpoints.size() ? seg->breakpoints[j + 1].frame : n_frames;
+    const double own = smoothed_speed[static_cast<size_t>(bp.frame)];
+    double slowest = own;
+    for (int c : candidates) {
+      if (c <= lo || c >= hi || c == bp.frame) continue;
+      bool same_rest = false;  // near any breakpoint: that breakpoint's own pause
+      for (const Breakpoint& other : seg->breakpoints) {
+        same_rest = same_rest || std::abs(table.Time(c) - other.t) < params.stiller_separation_s;
+      }
+      if (same_rest) continue;
+      const double v = smoothed_speed[static_cast<size_t>(c)];
+      if (v < slowest) {
+        slowest = v;
+        bp.stiller_candidate = c;
+      }
+    }
+    if (params.flag_stiller_candidates && bp.stiller_candidate >= 0) bp.low_confidence = true;
   }
 }
 
@@ -513,7 +697,8 @@ void FinishResult(const MotionProfiles& profiles, IntervalTable& table, const Sc
   // Report E by the direct D_i formula, so both searches give bit-identical objectives.
   result->best = MakeSegmentation(profiles, IndicesToFrames(table, best.chosen),
                                   DirectObjective(table, best.chosen));
-  FillConfidence(&result->best, alternatives, table, params);
+  FillConfidence(&result->best, alternatives, table, params, result->candidates,
+                 Smooth(profiles.t, profiles.speed, params.smoothing_sigma_s), profiles.size());
   if (second.valid()) {
     result->runner_up = MakeSegmentation(profiles, IndicesToFrames(table, second.chosen),
                                          DirectObjective(table, second.chosen));
@@ -579,7 +764,24 @@ std::vector<int> FindCandidateBreakpoints(const MotionProfiles& profiles, const 
     const int mid = (l + r) / 2;
     if (out.empty() || mid > out.back()) out.push_back(mid);
   }
-  return out;
+  if (!(params.suppression_window_s > 0)) return out;
+  // Non-maximum suppression (docs/segmentation.md): a candidate stays when it is the slowest
+  // (smoothed speed; ties: the earliest) of the candidates closer than the window to it.
+  std::vector<int> kept;
+  for (size_t k = 0; k < out.size(); ++k) {
+    const int i = out[k];
+    const double ti = profiles.t[static_cast<size_t>(i)];
+    bool keep = true;
+    for (size_t j = 0; j < out.size() && keep; ++j) {
+      if (j == k) continue;
+      const int c = out[j];
+      if (std::abs(profiles.t[static_cast<size_t>(c)] - ti) >= params.suppression_window_s) continue;
+      const double sc = s[static_cast<size_t>(c)], si = s[static_cast<size_t>(i)];
+      if (sc < si || (sc == si && j < k)) keep = false;
+    }
+    if (keep) kept.push_back(i);
+  }
+  return kept;
 }
 
 Segmentation MakeSegmentation(const MotionProfiles& profiles, const std::vector<int>& breakpoints,
@@ -661,13 +863,12 @@ SegmentationResult FindSegmentation(const MotionProfiles& profiles, const std::v
   if (!PrepareOrWarn(profiles, params, candidates, &result)) return result;
   IntervalTable table(profiles, Boundaries(profiles.size(), candidates), params);
   Dp dp(&table);
-  Scored best, second;
-  dp.Run(-1, &best, &second);
+  const Scored best = dp.Minimize(-1, nullptr, 0.0);
+  Scored second;
   std::vector<Scored> alternatives;
-  for (int c : best.chosen) {
-    Scored alt, unused;
-    dp.Run(c, &alt, &unused);
-    alternatives.push_back(alt);
+  if (best.valid()) {
+    second = dp.Minimize(-1, &best.chosen, best.e);
+    for (int c : best.chosen) alternatives.push_back(dp.Minimize(c, nullptr, best.e));
   }
   FinishResult(profiles, table, best, second, alternatives, params, &result);
   return result;

@@ -247,6 +247,10 @@ Sample Evaluate(const Plan& plan, double t, Eigen::Isometry3d* X_WO_held) {
                   ? HandJoints(s.q_from + MinimumJerk(tau / sp.peak_aperture_at) * (q_pre - s.q_from))
                   : HandJoints(q_pre + MinimumJerk((tau - sp.peak_aperture_at) / (1 - sp.peak_aperture_at)) *
                                            (s.q_contact - q_pre));
+      if (sp.narrow_at > 0 && sp.narrow_at < 1) {  // Kang §4.4.4: the aperture narrowed mid-reach
+        const double d = (tau - sp.narrow_at) / sp.narrow_width;
+        out.q += sp.narrow_depth * std::exp(-0.5 * d * d) * HandJoints(s.q_contact - out.q);
+      }
       return out;
     }
     if (t <= s.t_manip) {  // grasp rest: the fingers close onto the object
@@ -341,6 +345,13 @@ SynthesizedTask MakeTaskDemonstration(const TaskSynthesisParams& p) {
       throw InputError("task synthesis: " + where + "peak_aperture_at: expected a number in (0.05, 0.95), got " +
                        FormatNumber(s.peak_aperture_at));
     }
+    if (s.narrow_at > 0 && s.narrow_at < 1) {
+      CheckPositive(s.narrow_width, 0.01, where + "narrow_width");
+      if (!(s.narrow_depth >= 0 && s.narrow_depth <= 1)) {
+        throw InputError("task synthesis: " + where + "narrow_depth: expected a number in [0, 1], got " +
+                         FormatNumber(s.narrow_depth));
+      }
+    }
     if (s.pause_at > 0 && s.pause_at < 1) {
       CheckPositive(s.pause_width, 0.01, where + "pause_width");
       CheckPositive(s.pause_depth, 0, where + "pause_depth");
@@ -366,10 +377,27 @@ SynthesizedTask MakeTaskDemonstration(const TaskSynthesisParams& p) {
     Plan::Sub sub(p.subtasks[i]);
     const int ii = static_cast<int>(i);
     sub.obj = PickObject(sub.spec.kind, ii);
+    if (!sub.spec.object_model.empty()) {
+      const std::string model = sub.spec.object_model;
+      const size_t slash = model.find_last_of('/');
+      std::string stem = model.substr(slash == std::string::npos ? 0 : slash + 1);
+      stem = stem.substr(0, stem.find('.'));
+      sub.obj = {sub.spec.object_id.empty() ? stem + "_" + std::to_string(i + 1) : sub.spec.object_id, model,
+                 sub.spec.object_grasp_radius, sub.spec.object_grasp_height};
+    }
     const double jx = rng.Uniform(-p.layout_jitter, p.layout_jitter);
     const double jy = rng.Uniform(-p.layout_jitter, p.layout_jitter);
     const Eigen::Vector3d p_start(0.36 + 0.07 * (ii % 3) + jx, -0.22 + 0.05 * (ii % 5) + jy, 0.0);
     Eigen::Vector3d p_goal = p_start + Eigen::Vector3d(0.0, 0.20, 0.0);
+    const int from = sub.spec.receptacle_from;
+    const bool into_earlier = sub.spec.kind == ManipulationKind::kInsert && from >= 0;
+    if (into_earlier) {  // the hole of the object subtask `from` placed
+      if (from >= ii) {
+        throw InputError("task synthesis: subtasks[" + std::to_string(i) + "].receptacle_from: expected an earlier subtask, got " +
+                         std::to_string(from));
+      }
+      p_goal = plan.subs[from].X_WO_after.translation();
+    }
     if (sub.spec.kind == ManipulationKind::kInsert) p_goal.z() = 0.01;  // 1 cm into the receptacle's floor
     sub.X_WO_before = MakePose(Eigen::Matrix3d::Identity(), p_start);
     sub.X_WO_after = MakePose(Eigen::Matrix3d::Identity(), p_goal);
@@ -396,7 +424,7 @@ SynthesizedTask MakeTaskDemonstration(const TaskSynthesisParams& p) {
     obj.X_WO_before = sub.X_WO_before;
     obj.X_WO_after = sub.X_WO_after;
     demo.objects.push_back(obj);
-    if (sub.spec.kind != ManipulationKind::kPickAndPlace) {
+    if (sub.spec.kind != ManipulationKind::kPickAndPlace && !into_earlier) {
       DemoObject fixture;
       const bool insert = sub.spec.kind == ManipulationKind::kInsert;
       fixture.id = (insert ? "receptacle_" : "threaded_block_") + std::to_string(i + 1);
@@ -462,7 +490,7 @@ SynthesizedTask MakeTaskDemonstration(const TaskSynthesisParams& p) {
         if (s.held == static_cast<int>(j)) X_WO = X_WO_held;
         f.objects.push_back({demo.objects[k].id, X_WO});
         ++k;
-        if (sub.spec.kind != ManipulationKind::kPickAndPlace) {
+        if (sub.spec.kind != ManipulationKind::kPickAndPlace && sub.spec.receptacle_from < 0) {  // its fixture
           f.objects.push_back({demo.objects[k].id, *demo.objects[k].X_WO_before});
           ++k;
         }
@@ -555,6 +583,57 @@ TaskSynthesisParams MakeRandomTaskParams(const RandomTaskOptions& o) {
   }
   p.depart_s = k * rng.Uniform(1.2, 1.6);
   return p;
+}
+
+}  // namespace pbd
+
+namespace pbd {
+
+const std::vector<std::string>& ScenarioNames() {
+  static const std::vector<std::string> names{"chapter8_peg_insertion", "four_task_screw"};
+  return names;
+}
+
+TaskSynthesisParams MakeScenarioParams(std::string_view name) {
+  TaskSynthesisParams p;
+  p.name = std::string(name);
+  p.rate = 4.5;
+  p.track_objects = true;
+  if (name == "chapter8_peg_insertion") {
+    SubtaskSpec receptacle;  // Kang §8.2: the receptacle first, grasped as a disc (radius 4 cm)
+    receptacle.kind = ManipulationKind::kPickAndPlace;
+    receptacle.object_model = "objects/receptacle.obj";
+    receptacle.object_id = "receptacle";
+    receptacle.object_grasp_radius = 0.04;
+    receptacle.object_grasp_height = 0.02;
+    receptacle.reach_s = 1.8;
+    receptacle.manipulation_s = 1.8;
+    SubtaskSpec peg;  // then the peg, into the receptacle where it now stands
+    peg.kind = ManipulationKind::kInsert;
+    peg.object_model = "objects/peg.obj";
+    peg.object_id = "peg";
+    peg.object_grasp_radius = 0.0125;
+    peg.object_grasp_height = 0.06;
+    peg.receptacle_from = 0;
+    peg.reach_s = 1.8;
+    peg.manipulation_s = 2.6;
+    p.subtasks = {receptacle, peg};
+    p.seed = 8;
+    return p;
+  }
+  if (name == "four_task_screw") {
+    SubtaskSpec a, b, c, d;
+    a.kind = ManipulationKind::kPickAndPlace;
+    b.kind = ManipulationKind::kInsert;
+    b.manipulation_s = 2.4;
+    c.kind = ManipulationKind::kScrew;
+    c.manipulation_s = 6.5;
+    d.kind = ManipulationKind::kPickAndPlace;
+    p.subtasks = {a, b, c, d};
+    p.seed = 4;
+    return p;
+  }
+  throw InputError("unknown scenario '" + std::string(name) + "', expected chapter8_peg_insertion or four_task_screw");
 }
 
 }  // namespace pbd

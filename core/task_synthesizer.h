@@ -51,6 +51,26 @@ struct SubtaskSpec {
   double pause_at = -1;
   double pause_depth = 0.9;
   double pause_width = 0.06;
+  /// §4.4.4's deliberately misleading demonstration: the operator narrows the grip aperture in
+  /// the middle of the reach. Centre as a fraction of the reach (outside (0, 1): none), the fraction
+  /// of the way from the current posture to the contact posture reached at the centre (in [0, 1])
+  /// and the width (Gaussian σ, fraction of the reach, ≥ 0.01). Combine with pause_at at the same
+  /// place for "slowing down or narrowing the grip aperture at an inappropriate time".
+  /// The object this subtask moves instead of the kind's default — e.g. the Chapter 8 receptacle,
+  /// moved by a pick-and-place (Kang §8.2): an asset model name ("objects/receptacle.obj"), the id
+  /// (empty: the model's stem and the subtask number, "receptacle_1") and the radius and height (m)
+  /// the fingers close on. Empty model: the kind's default object.
+  std::string object_model;
+  std::string object_id;
+  double object_grasp_radius = 0.04;
+  double object_grasp_height = 0.02;
+  /// Insert only: the hole is that of the object an earlier subtask (0-based index) moved, at its
+  /// place after that subtask — the Chapter 8 peg goes into the receptacle just placed — instead of
+  /// a new receptacle fixture at the goal. -1: a new fixture.
+  int receptacle_from = -1;
+  double narrow_at = -1;
+  double narrow_depth = 0.8;
+  double narrow_width = 0.06;
 };
 
 struct TaskSynthesisParams {
@@ -109,7 +129,8 @@ struct SynthesizedTask {
 
 /// Synthesises the demonstration. Throws InputError (one line, naming the parameter) when the
 /// rate is not positive, there is no subtask, a duration is not positive (rests, reach and
-/// manipulation ≥ 0.05 s, depart ≥ 0.2 s), peak_aperture_at is outside (0.05, 0.95), a noise or
+/// manipulation ≥ 0.05 s, depart ≥ 0.2 s), peak_aperture_at is outside (0.05, 0.95), a narrowing's
+/// depth is outside [0, 1] or its width below 0.01, a noise or
 /// drift is negative or not finite, drop_probability is outside [0, 0.9], or the recording would
 /// have fewer than 3 frames.
 SynthesizedTask MakeTaskDemonstration(const TaskSynthesisParams& params);
@@ -136,5 +157,19 @@ struct RandomTaskOptions {
 /// drawn from `seed`; the same seed then drives the synthesis. Throws InputError for subtasks < 1
 /// or a duration_scale that is not a positive finite number.
 TaskSynthesisParams MakeRandomTaskParams(const RandomTaskOptions& options);
+
+}  // namespace pbd
+
+namespace pbd {
+
+/// Named demonstrations that the project bundles (assets/recordings/, `pbd synth --scenario`):
+///  - "chapter8_peg_insertion": Kang Chapter 8's 2-task — pick and place the receptacle, then insert
+///    the peg into it (§8.2), at the Version 2 system's 4.5 Hz with every object tracked;
+///  - "four_task_screw": a 4-task — pick-and-place, insert, screw-turning (a 6.5 s turning phase,
+///    enough cycles for §6.7's repetitive-motion test), pick-and-place — at 4.5 Hz.
+/// Throws InputError "unknown scenario '<name>', expected chapter8_peg_insertion or four_task_screw".
+TaskSynthesisParams MakeScenarioParams(std::string_view name);
+/// The names MakeScenarioParams knows, in a fixed order.
+const std::vector<std::string>& ScenarioNames();
 
 }  // namespace pbd

@@ -1,5 +1,7 @@
 #include "io/file_util.h"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -35,7 +37,7 @@ void WriteFileAtomic(const std::filesystem::path& path, const std::string& conte
       throw InputError("cannot write " + tmp.string() + ": " + std::strerror(errno));
     }
     const bool ok = std::fwrite(contents.data(), 1, contents.size(), f) == contents.size() &&
-                    std::fflush(f) == 0;
+                    std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;  // on disk before the rename
     const bool closed = std::fclose(f) == 0;
     if (!ok || !closed) {
       std::filesystem::remove(tmp);

@@ -17,3 +17,25 @@ namespace pbd {
 std::filesystem::path ResolveModelReference(const std::filesystem::path& base_dir, std::string_view reference);
 
 }  // namespace pbd
+
+namespace pbd {
+
+/// Prefix of a session's recording path that names an installed asset ("asset:recordings/x.json").
+inline constexpr std::string_view kAssetPathPrefix = "asset:";
+
+/// How a session in `session_dir` refers to `recording`: "asset:<name>" when the file lies under
+/// AssetRoot(), else its path relative to `session_dir` ('/' separators). Throws InputError
+/// "recording <path>: outside the session folder <dir> and the assets folder <root>; put the session
+/// beside the recording or copy the recording into the session folder" otherwise.
+std::string MakeSessionRecordingPath(const std::filesystem::path& session_dir,
+                                     const std::filesystem::path& recording);
+
+/// The file a session in `session_dir` names by `path` (as MakeSessionRecordingPath writes it). The
+/// result must lie inside `session_dir` or the assets folder after resolving "..", "." and symbolic
+/// links; throws InputError "<source>: recording.path '<path>': outside the session folder and the
+/// assets folder" otherwise (docs/design.md: reports are untrusted; a session cannot point pbd at
+/// arbitrary files).
+std::filesystem::path ResolveSessionRecordingPath(const std::filesystem::path& session_dir, std::string_view path,
+                                                  const std::string& source);
+
+}  // namespace pbd

@@ -4,6 +4,7 @@
 
 #include "core/demo_synthesizer.h"
 #include "core/error.h"
+#include "core/task_synthesizer.h"
 #include "io/recording_json.h"
 
 namespace pbd {
@@ -19,6 +20,13 @@ std::vector<std::filesystem::path> GenerateExampleRecordings(const std::filesyst
   SaveRecordingJson(MakePickAndPlaceDemonstration(params), path);
   std::filesystem::remove(path.string() + ".bak", ec);
   written.push_back(path);
+  // The bundled scenarios (`pbd synth <name>.json --scenario <name>` writes the same bytes).
+  for (const std::string& name : ScenarioNames()) {
+    const auto rec = out_dir / (name + ".json");
+    SaveRecordingJson(MakeTaskDemonstration(MakeScenarioParams(name)).demo, rec);
+    std::filesystem::remove(rec.string() + ".bak", ec);
+    written.push_back(rec);
+  }
   return written;
 }
 

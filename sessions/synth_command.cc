@@ -20,8 +20,10 @@ std::vector<std::filesystem::path> RunSynth(const SynthOptions& options, const s
   o.duration_scale = options.duration_scale;
   o.track_objects = options.track_objects;
   o.seed = options.seed;
-  TaskSynthesisParams params = MakeRandomTaskParams(o);
-  params.name = options.name.empty() ? out_recording.stem().string() : options.name;
+  TaskSynthesisParams params = options.scenario.empty() ? MakeRandomTaskParams(o) : MakeScenarioParams(options.scenario);
+  if (options.scenario.empty() || !options.name.empty()) {
+    params.name = options.name.empty() ? out_recording.stem().string() : options.name;
+  }
   const SynthesizedTask task = MakeTaskDemonstration(params);
   std::filesystem::path truth_path = out_recording;
   truth_path.replace_extension(".truth.json");

@@ -21,6 +21,7 @@ struct SynthOptions {
   double duration_scale = 1;                     // > 1: a slower demonstration
   bool track_objects = true;                     // every object's pose at every frame
   std::uint32_t seed = 1;
+  std::string scenario;                          // a bundled scenario (MakeScenarioParams); the other options then only name it
   std::string name;                              // recording name (empty: the output file's stem)
 };
 

@@ -50,3 +50,14 @@ if(PBD_FUZZ)
     set_tests_properties(fuzz.${_name} PROPERTIES LABELS fuzz TIMEOUT 600)
   endforeach()
 endif()
+
+# The review report in headless Chromium and ajv validation of every emitted file
+# (tests/browser/report.test.mjs). Needs node, Debian's chromium and tests/browser/node_modules
+# (scripts/setup.sh --test installs them).
+find_program(PBD_NODE node)
+if(PBD_NODE)
+  add_test(NAME browser.report
+    COMMAND ${PBD_NODE} ${PROJECT_SOURCE_DIR}/tests/browser/report.test.mjs $<TARGET_FILE:pbd>
+            ${PROJECT_BINARY_DIR}/test_tmp/browser_report ${PROJECT_SOURCE_DIR})
+  set_tests_properties(browser.report PROPERTIES LABELS browser TIMEOUT 300)
+endif()

@@ -1,6 +1,7 @@
 #include "core/motion_profiles.h"
 
 #include <cmath>
+#include <cstdint>
 
 #include <gtest/gtest.h>
 
@@ -90,6 +91,70 @@ TEST(MotionProfilesTest, VelocityOnUnevenTimestampsIsExactForQuadratics) {
   EXPECT_NEAR(v[0].x(), 0.2, 1e-12);
   EXPECT_NEAR(v[5].x(), 2.8, 1e-12);
   EXPECT_THROW(CalcVelocity({0.0}, {Eigen::Vector3d::Zero()}), InputError);
+}
+
+TEST(MotionProfilesTest, WindowedVelocityIsExactForQuadraticsAndMatchesThreePointAtLowRates) {
+  // 120 Hz with every 7th sample dropped: the window (±0.1 s) holds ~20 samples and the local
+  // quadratic fit is exact for p(t) = (2 t², −t, 3 t² − t); also at the ends (one-sided window).
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> p;
+  for (int i = 0; i < 120; ++i) {
+    if (i % 7 == 3) continue;
+    const double ti = i / 120.0;
+    t.push_back(ti);
+    p.emplace_back(2 * ti * ti, -ti, 3 * ti * ti - ti);
+  }
+  const std::vector<Eigen::Vector3d> v = CalcVelocity(t, p, 0.2);
+  ASSERT_EQ(v.size(), t.size());
+  for (size_t i = 0; i < t.size(); ++i) {
+    EXPECT_NEAR(v[i].x(), 4 * t[i], 1e-9) << "sample " << i;
+    EXPECT_NEAR(v[i].y(), -1, 1e-9);
+    EXPECT_NEAR(v[i].z(), 6 * t[i] - 1, 1e-9);
+  }
+  // At 4.5 Hz no other sample lies within ±0.1 s: identical to the three-point version.
+  std::vector<double> t2;
+  std::vector<Eigen::Vector3d> p2;
+  for (int i = 0; i < 12; ++i) {
+    t2.push_back(i / 4.5);
+    p2.emplace_back(std::sin(i), std::cos(2.0 * i), 0.1 * i * i * i);
+  }
+  const std::vector<Eigen::Vector3d> a = CalcVelocity(t2, p2), b = CalcVelocity(t2, p2, 0.2);
+  for (size_t i = 0; i < t2.size(); ++i) EXPECT_EQ(a[i], b[i]) << "sample " << i;
+}
+
+TEST(MotionProfilesTest, WindowedVelocityNoiseFloorIsRateIndependent) {
+  // A still hand with 0.5 mm (1σ per axis) tracker noise: the mean speed of the three-point
+  // difference grows with the rate (≈ σ·√2·rate/2·1.6 per axis); the 0.2 s window keeps it within
+  // a factor 2 of the 4.5 Hz value at 120 Hz.
+  auto mean_speed = [](double rate, double window) {
+    std::uint32_t state = 12345;
+    auto uniform = [&state]() {
+      state = state * 1664525u + 1013904223u;
+      return (state >> 8) / 16777216.0;
+    };
+    std::vector<double> t;
+    std::vector<Eigen::Vector3d> p;
+    const int n = static_cast<int>(20 * rate);
+    for (int i = 0; i < n; ++i) {
+      t.push_back(i / rate);
+      Eigen::Vector3d e;
+      for (int k = 0; k < 3; ++k) {  // Box–Muller
+        const double u1 = uniform() + 1e-12, u2 = uniform();
+        e[k] = 0.0005 * std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * u2);
+      }
+      p.push_back(e);
+    }
+    const std::vector<Eigen::Vector3d> v = CalcVelocity(t, p, window);
+    double s = 0;
+    for (const auto& x : v) s += x.norm();
+    return s / static_cast<double>(v.size());
+  };
+  const double low = mean_speed(4.5, 0.2);
+  const double high_3pt = mean_speed(120, 0);
+  const double high = mean_speed(120, 0.2);
+  EXPECT_GT(high_3pt, 10 * low);
+  EXPECT_LT(high, 2 * low);
+  EXPECT_GT(high, 0.3 * low);
 }
 
 TEST(MotionProfilesTest, NormalizeKeepsRawAndScalesToOne) {

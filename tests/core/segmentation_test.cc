@@ -242,8 +242,8 @@ TEST(SegmentationTest, FastEqualsExhaustiveOnGeneratedCases) {
 
 TEST(SegmentationTest, GeneratedNTasksAtThesisRate) {
   // 1-, 2- and 3-tasks at 4.5 Hz (Version 2 rates, Kang §4.4.3), 20 seeds each: the segmentation has
-  // the right N with every breakpoint within ±1 frame of the rest centres in at least 90 % of them
-  // (measured: 57 of 60; docs/segmentation.md lists where the others go wrong).
+  // the right N with every breakpoint within ±1 frame of the rest centres in at least 95 % of them
+  // (measured: 59 of 60; was 57 before δ = 0.5 s and the area margin).
   int good = 0, total = 0;
   for (int subtasks = 1; subtasks <= 3; ++subtasks) {
     for (std::uint32_t seed = 1; seed <= 20; ++seed) {
@@ -259,7 +259,7 @@ TEST(SegmentationTest, GeneratedNTasksAtThesisRate) {
       ++total;
     }
   }
-  EXPECT_GE(good, 54) << good << " of " << total;
+  EXPECT_GE(good, 57) << good << " of " << total;
 }
 
 TEST(SegmentationTest, SynthesizedPickAndPlaceAtThesisRates) {
@@ -334,6 +334,40 @@ TEST(SegmentationTest, ConfidencePointsAtTheAmbiguousBreakpoint) {
     EXPECT_EQ(Frames(*r.runner_up), (std::vector<int>{g.truth[0], other}));
     EXPECT_NEAR(r.runner_up->objective - r.best.objective, ungrasp.delta_objective, 1e-15);
   }
+}
+
+TEST(SegmentationTest, PhaseBoundsAreConditionsOfBothSearches) {
+  GenParams gp;
+  gp.rate = 5;
+  gp.seed = 3;
+  const GeneratedTask g = Generate(gp);
+  // Four extra candidates early in the first reach (frames 1..4; the grasp is at frame 9).
+  ASSERT_EQ(g.truth[0], 9);
+  std::vector<int> cand = g.truth;
+  for (int k = 1; k <= 4; ++k) cand.push_back(k);
+  std::sort(cand.begin(), cand.end());
+  SegmentationParams unbounded;
+  unbounded.max_pregrasp_candidates = -1;
+  const SegmentationResult free_fast = FindSegmentation(g.profiles, cand, unbounded);
+  ASSERT_EQ(free_fast.best.num_subtasks, 1);
+  EXPECT_EQ(Frames(free_fast.best), g.truth);
+  // With at most 3 candidates inside a pregrasp phase, the true first reach (4 inside) is invalid
+  // for both searches alike.
+  SegmentationParams bounded;
+  bounded.max_pregrasp_candidates = 3;
+  const SegmentationResult fast = FindSegmentation(g.profiles, cand, bounded);
+  const SegmentationResult ref = FindSegmentationExhaustive(g.profiles, cand, bounded);
+  EXPECT_EQ(Frames(fast.best), Frames(ref.best));
+  EXPECT_NE(Frames(fast.best), g.truth);
+  // A span bound below the first reach's length (truth[0] / 5 s) leaves no valid segmentation.
+  SegmentationParams short_reach;
+  short_reach.max_pregrasp_s = 0.5 * g.truth[0] / gp.rate;
+  const SegmentationResult none = FindSegmentation(g.profiles, g.truth, short_reach);
+  EXPECT_TRUE(none.best.empty());
+  ASSERT_EQ(none.warnings.size(), 1u);
+  EXPECT_EQ(none.warnings[0], "segmentation: no combination of the 2 candidate breakpoints satisfies conditions 1-4 of Kang 4.4.2");
+  EXPECT_TRUE(std::isnan(CalcSegmentationObjective(g.profiles, g.truth, short_reach)));
+  EXPECT_TRUE(std::isfinite(CalcSegmentationObjective(g.profiles, g.truth)));
 }
 
 TEST(SegmentationTest, DegenerateInputsGiveEmptySegmentationWithWarning) {

@@ -189,10 +189,11 @@ TEST(TaskSynthesizerTest, RestsAreStillReachesBellShapedAperturePeaksAt75Percent
   const SynthesizedTask s = MakeTaskDemonstration(NoiseFree(ThreeKinds(120)));
   const HandModel model = HandModel::Make(s.demo.hand);
   const MotionProfiles mp = CalcMotionProfiles(s.demo, model);
-  const double dt = 1 / 120.0;
+  // The velocity window (MotionProfileParams::velocity_window_s = 0.2 s) reaches ±0.1 s.
+  const double dt = 0.1 + 1 / 120.0;
   for (const SubtaskTruth& st : s.truth.subtasks) {
     SCOPED_TRACE(st.object_id);
-    // Rests: frames whose neighbours are inside the rest too have zero speed (central differences).
+    // Rests: frames whose velocity window lies inside the rest have zero speed.
     for (int i = 1; i + 1 < mp.size(); ++i) {
       const double t = mp.t[static_cast<size_t>(i)];
       const bool in_grasp = t - dt > st.grasp_rest_start && t + dt < st.manipulation_start;
@@ -381,6 +382,21 @@ TEST(TaskSynthesizerTest, Table2ShapedFourTaskWithInsertAndScrew) {
   ASSERT_EQ(s.demo.frames.size(), 102u);
   ASSERT_EQ(s.truth.Breakpoints(), table2);
   ExpectWithinOneFrame(Segment(s.demo), table2);
+  // And over 20 noise seeds: at least 19 with every breakpoint within ±1 frame (measured 19; the
+  // previous search 18), all with the right N and every breakpoint within ±2.
+  int good = 0;
+  for (std::uint32_t seed = 2; seed <= 21; ++seed) {
+    p.seed = seed;
+    const SynthesizedTask si = MakeTaskDemonstration(p);
+    const SegmentationResult r = Segment(si.demo);
+    const std::vector<int> truth = si.truth.Breakpoints();
+    ASSERT_EQ(r.best.breakpoints.size(), truth.size()) << "seed " << seed;
+    int worst = 0;
+    for (size_t i = 0; i < truth.size(); ++i) worst = std::max(worst, std::abs(r.best.breakpoints[i].frame - truth[i]));
+    EXPECT_LE(worst, 2) << "seed " << seed;
+    good += worst <= 1 ? 1 : 0;
+  }
+  EXPECT_GE(good, 19);
 }
 
 TEST(TaskSynthesizerTest, MidReachPauseIsNotABreakpoint) {
@@ -422,6 +438,95 @@ namespace {
 // area (so the VSR minima are the speed minima). The first rest has four minima 0.1 s apart
 // (17, 19, 21, 23; the slowest 21); the second three (44, 46, 50; slowest 46) on a floor that stays
 // within twice the slowest value over frames 43..51, whose middle is 47.
+// Kang §4.4.4, Fig. 19: the operator deliberately narrows the grip aperture (and slows down) in the
+// middle of a reach. The synthesizer's option narrows the posture towards the contact posture; the
+// segmentation must then either still be right or flag every wrong breakpoint low-confidence (here:
+// the wrong breakpoint sits at the mid-reach stop and the true rest, a stiller candidate, lies in
+// the adjacent phase), never be confidently wrong.
+TEST(MisleadingDemonstrationTest, NarrowedApertureMidReachIsFlaggedNotConfidentlyWrong) {
+  int wrong_demos = 0, right_demos = 0;
+  for (std::uint32_t seed = 1; seed <= 20; ++seed) {
+    RandomTaskOptions o;
+    o.subtasks = 2;  // two pick-and-place actions, as Fig. 18 / 19
+    o.rate = 4.5;
+    o.seed = seed;
+    TaskSynthesisParams p = MakeRandomTaskParams(o);
+    SubtaskSpec& reach = p.subtasks[1];
+    reach.narrow_at = 0.5;
+    reach.narrow_depth = 0.9;
+    reach.pause_at = 0.5;  // "slowing down or narrowing the grip aperture at an inappropriate time"
+    reach.pause_depth = 0.95;
+    const SynthesizedTask s = MakeTaskDemonstration(p);
+    const MotionProfiles mp = CalcMotionProfiles(s.demo, HandModel::Make(s.demo.hand));
+    const SegmentationResult r = FindSegmentation(mp);
+    const std::vector<int> truth = s.truth.Breakpoints();
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ASSERT_EQ(r.best.breakpoints.size(), truth.size());
+    bool all_right = true;
+    for (size_t i = 0; i < truth.size(); ++i) {
+      const Breakpoint& b = r.best.breakpoints[i];
+      if (std::abs(b.frame - truth[i]) <= 1) continue;
+      all_right = false;
+      EXPECT_TRUE(b.low_confidence) << "breakpoint " << i << " at frame " << b.frame << ", truth " << truth[i];
+      // It points at the real rest.
+      EXPECT_LE(std::abs(b.stiller_candidate - truth[i]), 1) << "breakpoint " << i;
+    }
+    (all_right ? right_demos : wrong_demos) += 1;
+  }
+  // The case is real: the thesis's objective is misled in a good share of the seeds (11 of 20).
+  EXPECT_GE(wrong_demos, 5);
+  EXPECT_GE(right_demos, 5);
+  // Narrowing alone (no slow-down) does not mislead the synthesized case: VSR keeps one peak.
+  for (std::uint32_t seed = 1; seed <= 10; ++seed) {
+    RandomTaskOptions o;
+    o.subtasks = 2;
+    o.rate = 4.5;
+    o.seed = seed;
+    TaskSynthesisParams p = MakeRandomTaskParams(o);
+    p.subtasks[1].narrow_at = 0.5;
+    p.subtasks[1].narrow_depth = 0.9;
+    const SynthesizedTask s = MakeTaskDemonstration(p);
+    const SegmentationResult r = FindSegmentation(CalcMotionProfiles(s.demo, HandModel::Make(s.demo.hand)));
+    const std::vector<int> truth = s.truth.Breakpoints();
+    ASSERT_EQ(r.best.breakpoints.size(), truth.size()) << "seed " << seed;
+    for (size_t i = 0; i < truth.size(); ++i) EXPECT_LE(std::abs(r.best.breakpoints[i].frame - truth[i]), 1);
+  }
+}
+
+TEST(MisleadingDemonstrationTest, NarrowingChangesOnlyTheReachPostureAndIsValidated) {
+  RandomTaskOptions o;
+  o.subtasks = 1;
+  o.rate = 30;
+  o.noise_scale = 0;
+  TaskSynthesisParams p = MakeRandomTaskParams(o);
+  const SynthesizedTask plain = MakeTaskDemonstration(p);
+  p.subtasks[0].narrow_at = 0.5;
+  p.subtasks[0].narrow_depth = 1.0;
+  const SynthesizedTask narrowed = MakeTaskDemonstration(p);
+  ASSERT_EQ(plain.demo.frames.size(), narrowed.demo.frames.size());
+  const SubtaskSpec& sp = p.subtasks[0];
+  const double t_mid = plain.truth.subtasks[0].reach_start + 0.5 * sp.reach_s;
+  double max_change_mid = 0;
+  for (size_t i = 0; i < plain.demo.frames.size(); ++i) {
+    const Frame& a = plain.demo.frames[i];
+    const Frame& b = narrowed.demo.frames[i];
+    EXPECT_TRUE(a.X_WH.isApprox(b.X_WH, 1e-15));  // the transport is unchanged
+    const double change = (a.q - b.q).cwiseAbs().maxCoeff();
+    if (a.t >= plain.truth.subtasks[0].grasp_rest_start) {
+      EXPECT_EQ(change, 0.0) << "t = " << a.t;
+    }
+    if (std::abs(a.t - t_mid) < 0.02) max_change_mid = std::max(max_change_mid, change);
+  }
+  EXPECT_GT(max_change_mid, 0.05);  // rad: at the centre the posture is the contact posture
+  p.subtasks[0].narrow_depth = 1.5;
+  try {
+    MakeTaskDemonstration(p);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "task synthesis: subtask 1: narrow_depth: expected a number in [0, 1], got 1.5");
+  }
+}
+
 TEST(CandidateMergeTest, OnePauseOneCandidateAtItsMiddle) {
   const int n = 71;
   std::vector<double> t, speed, area(n, 1.0);
@@ -437,6 +542,7 @@ TEST(CandidateMergeTest, OnePauseOneCandidateAtItsMiddle) {
   SegmentationParams raw;
   raw.smoothing_sigma_s = 0;
   raw.merge_window_s = 0;
+  raw.suppression_window_s = 0;
   EXPECT_EQ(FindCandidateBreakpoints(mp, raw), (std::vector<int>{17, 19, 21, 23, 44, 46, 50}));
   SegmentationParams merged = raw;
   merged.merge_window_s = 0.35;
@@ -446,6 +552,15 @@ TEST(CandidateMergeTest, OnePauseOneCandidateAtItsMiddle) {
   // 44 → 44 (43 = 0.015 and 45 = 0.014 ≤ 0.024), 46 → 46 (45, 47 ≤ 0.020), 50 → 50 (49, 51 ≤ 0.034).
   merged.merge_window_s = 0.06;
   EXPECT_EQ(FindCandidateBreakpoints(mp, merged), (std::vector<int>{17, 19, 21, 22, 44, 46, 50}));
+  // Non-maximum suppression over 0.6 s (12 frames) after that: 21 (0.02) is the slowest of
+  // 17, 19, 21, 22 (0.05, 0.03, 0.02, 0.07) and 46 (0.010) of 44, 46, 50 (0.012, 0.010, 0.017);
+  // the two groups are 24 frames apart, so each keeps one.
+  merged.suppression_window_s = 0.6;
+  EXPECT_EQ(FindCandidateBreakpoints(mp, merged), (std::vector<int>{21, 46}));
+  // A window of 0.075 s: only 21 and 22 (0.05 s apart) are closer than it; 22 (0.07) is dropped
+  // for 21 (0.02); every other pair is ≥ 0.1 s apart.
+  merged.suppression_window_s = 0.075;
+  EXPECT_EQ(FindCandidateBreakpoints(mp, merged), (std::vector<int>{17, 19, 21, 44, 46, 50}));
 }
 
 // At 30 and 120 Hz, sensor noise splits a rest into several speed minima; merging leaves fewer

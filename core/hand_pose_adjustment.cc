@@ -1,0 +1,233 @@
+#include "core/hand_pose_adjustment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+
+#include "core/error.h"
+
+namespace pbd {
+namespace {
+
+constexpr const char* kContext = "hand-pose adjustment";
+
+struct PartGeometry {
+  bool capsule = true;
+  Eigen::Vector3d a_H, b_H;  // capsule axis
+  double radius = 0;
+  std::vector<Eigen::Vector3d> p_HV;  // palm piece
+};
+
+// Interpenetration of the hand parts with the object (X_OH: hand in O). Per capsule, cheapest
+// first: the object's box; then axis samples (spacing h) by point query — a sample nearer than
+// the radius (or inside) proves penetration, all samples farther than radius + h/2 prove
+// clearance; only the rest go to FCL's exact test. `first` is the part to test first (the one
+// that penetrated last time: neighbouring orientations usually fail on the same part); updated.
+bool Penetrates(const CollisionObject& object, const std::vector<PartGeometry>& parts, const Eigen::Isometry3d& X_OH,
+                std::vector<Eigen::Vector3d>* scratch, int* first) {
+  const int n = static_cast<int>(parts.size());
+  for (int k0 = 0; k0 < n; ++k0) {
+    const int k = (k0 + *first) % n;
+    const PartGeometry& g = parts[static_cast<size_t>(k)];
+    bool hit = false;
+    if (g.capsule) {
+      const Eigen::Vector3d a = X_OH * g.a_H, b = X_OH * g.b_H;
+      const double length = (b - a).norm();
+      if (object.CalcBoundsDistance(0.5 * (a + b)) > 0.5 * length + g.radius) continue;
+      const int samples = 1 + static_cast<int>(std::ceil(length / (0.5 * g.radius)));
+      const double h = length / samples;
+      bool clear = true;
+      for (int i = 0; i <= samples && !hit; ++i) {
+        const SurfaceDistance d = object.CalcPointDistance(a + (b - a) * (static_cast<double>(i) / samples));
+        if (d.distance < g.radius) hit = true;
+        if (d.distance <= g.radius + 0.5 * h) clear = false;
+      }
+      if (!hit && !clear) hit = object.CheckCapsuleCollision(a, b, g.radius);
+    } else {
+      scratch->clear();
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const Eigen::Vector3d& v : g.p_HV) {
+        scratch->push_back(X_OH * v);
+        c += scratch->back();
+      }
+      c /= static_cast<double>(scratch->size());
+      double r = 0;
+      for (const Eigen::Vector3d& v : *scratch) r = std::max(r, (v - c).norm());
+      if (object.CalcBoundsDistance(c) > r) continue;
+      if (object.CalcPointDistance(c).distance > r) continue;  // bounding sphere clear of the surface
+      hit = object.CheckConvexCollision(*scratch);
+    }
+    if (hit) {
+      *first = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+const std::vector<Eigen::Vector3d>& IcosahedronAxes() {
+  static const std::vector<Eigen::Vector3d> kAxes = [] {
+    // Kang §6.3.1: 80 directions from a once-tessellated icosahedron (its 80 face centres).
+    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+    std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                                      {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+    for (Eigen::Vector3d& p : v) p.normalize();
+    const int faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                              {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                              {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+    std::vector<Eigen::Vector3d> axes;
+    axes.reserve(80);
+    for (const auto& f : faces) {
+      const Eigen::Vector3d a = v[f[0]], b = v[f[1]], c = v[f[2]];
+      const Eigen::Vector3d ab = (a + b).normalized(), bc = (b + c).normalized(), ca = (c + a).normalized();
+      for (const std::array<Eigen::Vector3d, 3>& tri :
+           {std::array<Eigen::Vector3d, 3>{a, ab, ca}, std::array<Eigen::Vector3d, 3>{ab, b, bc},
+            std::array<Eigen::Vector3d, 3>{ca, bc, c}, std::array<Eigen::Vector3d, 3>{ab, bc, ca}}) {
+        axes.push_back((tri[0] + tri[1] + tri[2]).normalized());
+      }
+    }
+    return axes;
+  }();
+  return kAxes;
+}
+
+HandPoseAdjustment AdjustHandPose(const HandModel& model, const HandJoints& q, const Eigen::Isometry3d& X_WH,
+                                  const Eigen::Vector3d& p_W_sensor, const CollisionObject& object,
+                                  const Eigen::Isometry3d& X_WO, const HandPoseAdjustmentParams& params) {
+  CheckFiniteJoints(q, kContext);
+  CheckRigidTransform(X_WH, kContext, "X_WH");
+  CheckRigidTransform(X_WO, kContext, "X_WO");
+  if (!p_W_sensor.allFinite()) throw InputError(std::string(kContext) + ": sensor point: expected finite coordinates");
+  const auto positive = [](double v) { return v > 0 && std::isfinite(v); };
+  if (!positive(params.angle_step) || !positive(params.max_angle) || !positive(params.candidate_distance)) {
+    throw InputError(std::string(kContext) + ": angle_step, max_angle and candidate_distance: expected finite values > 0, got " +
+                     FormatNumber(params.angle_step) + ", " + FormatNumber(params.max_angle) + ", " +
+                     FormatNumber(params.candidate_distance));
+  }
+  for (double w : params.weights)
+    if (!(w >= 0) || !std::isfinite(w))
+      throw InputError(std::string(kContext) + ": weights: expected finite values >= 0, got " + FormatNumber(w));
+
+  HandPose pose;
+  model.CalcForwardKinematics(q, &pose);
+  std::vector<PartGeometry> parts;
+  for (const PalmPiece& piece : model.palm()) {
+    PartGeometry g;
+    g.capsule = false;
+    g.p_HV = piece.p_HV;
+    parts.push_back(g);
+  }
+  for (const PosedSegment& s : pose.segments) {
+    PartGeometry g;
+    g.a_H = s.p_HA;
+    g.b_H = s.p_HB;
+    g.radius = s.radius;
+    parts.push_back(g);
+  }
+
+  // The hand's contact points (H), radii and weights: per segment within candidate_distance at the
+  // input pose, the point of its axis nearest the object (its distance minus the radius is the
+  // segment's); the palm's effective point p_HP (radius 0) when a palm piece is that near.
+  const Eigen::Isometry3d X_OW = X_WO.inverse();
+  const Eigen::Isometry3d X_OH = X_OW * X_WH;
+  std::vector<Eigen::Vector3d> p_HC;
+  std::vector<double> radius, weight;
+  {
+    double palm_best = std::numeric_limits<double>::infinity();
+    std::vector<Eigen::Vector3d> p_OV;
+    const Eigen::Isometry3d X_HO = X_OH.inverse();
+    for (size_t k = 0; k < parts.size(); ++k) {
+      const PartGeometry& g = parts[k];
+      if (!g.capsule) {
+        p_OV.clear();
+        for (const Eigen::Vector3d& v : g.p_HV) p_OV.push_back(X_OH * v);
+        palm_best = std::min(palm_best, object.CalcConvexDistance(p_OV).distance);
+        continue;
+      }
+      const Eigen::Vector3d a = X_OH * g.a_H, b = X_OH * g.b_H;
+      const SurfaceDistance d = object.CalcCapsuleDistance(a, b, g.radius);
+      const size_t part_index = 1 + (k - model.palm().size());
+      if (d.distance > params.candidate_distance || params.weights[part_index] <= 0) continue;
+      const Eigen::Vector3d ab = b - a;
+      const double t = ab.squaredNorm() > 0 ? std::clamp((d.p_OQ - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      p_HC.push_back(X_HO * (a + t * ab));
+      radius.push_back(g.radius);
+      weight.push_back(params.weights[part_index]);
+    }
+    if (palm_best <= params.candidate_distance && params.weights[0] > 0) {
+      p_HC.push_back(pose.p_HP);
+      radius.push_back(0.0);
+      weight.push_back(params.weights[0]);
+    }
+  }
+
+  HandPoseAdjustment out;
+  out.X_WH = X_WH;
+  out.contact_points = static_cast<int>(p_HC.size());
+  // Rotation R about the sensor: X_WH' = T(s) R T(-s) X_WH. Points in O: X_OW (s + R (p_W - s)).
+  std::vector<Eigen::Vector3d> p_WC(p_HC.size());
+  for (size_t i = 0; i < p_HC.size(); ++i) p_WC[i] = X_WH * p_HC[i] - p_W_sensor;
+  const auto objective = [&](const Eigen::Matrix3d& R) {
+    double sum = 0;
+    for (size_t i = 0; i < p_WC.size(); ++i) {
+      const Eigen::Vector3d p_O = X_OW * (p_W_sensor + R * p_WC[i]);
+      sum += weight[i] * std::abs(object.CalcApproxSignedDistance(p_O) - radius[i]);
+    }
+    return sum;
+  };
+  const auto rotated = [&](const Eigen::Matrix3d& R) {
+    Eigen::Isometry3d X = X_WH;
+    X.linear() = R * X_WH.linear();
+    X.translation() = p_W_sensor + R * (X_WH.translation() - p_W_sensor);
+    return X;
+  };
+
+  // Kang §6.3.1: the candidate orientations, the input first.
+  struct Candidate {
+    double objective;
+    int step;  // angle = step * angle_step
+    int axis;
+  };
+  const std::vector<Eigen::Vector3d>& axes = IcosahedronAxes();
+  const int steps = static_cast<int>(std::floor(params.max_angle / params.angle_step + 1e-9));
+  std::vector<Candidate> candidates;
+  candidates.reserve(static_cast<size_t>(steps) * axes.size() + 1);
+  candidates.push_back({objective(Eigen::Matrix3d::Identity()), 0, 0});
+  for (int a = 0; a < static_cast<int>(axes.size()); ++a) {
+    for (int k = 1; k <= steps; ++k) {
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(k * params.angle_step, axes[a]).toRotationMatrix();
+      candidates.push_back({objective(R), k, a});
+    }
+  }
+  out.orientations_evaluated = static_cast<int>(candidates.size());
+  out.objective_before = candidates[0].objective;
+  std::vector<Eigen::Vector3d> scratch;
+  int first_part = 0;
+  out.penetrating_before = Penetrates(object, parts, X_OW * X_WH, &scratch, &first_part);
+  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
+    if (x.objective != y.objective) return x.objective < y.objective;
+    if (x.step != y.step) return x.step < y.step;
+    return x.axis < y.axis;
+  });
+  for (const Candidate& c : candidates) {
+    const Eigen::Matrix3d R = c.step == 0 ? Eigen::Matrix3d::Identity()
+                                          : Eigen::AngleAxisd(c.step * params.angle_step, axes[c.axis]).toRotationMatrix();
+    const Eigen::Isometry3d X = rotated(R);
+    ++out.collision_checks;
+    if (c.step == 0 ? out.penetrating_before : Penetrates(object, parts, X_OW * X, &scratch, &first_part)) continue;
+    out.found = true;
+    out.X_WH = X;
+    out.angle = c.step * params.angle_step;
+    out.axis_W = c.step == 0 ? Eigen::Vector3d::UnitZ() : axes[c.axis];
+    out.objective_after = c.objective;
+    return out;
+  }
+  out.objective_after = out.objective_before;
+  return out;
+}
+
+}  // namespace pbd

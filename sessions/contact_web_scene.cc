@@ -1,0 +1,64 @@
+#include "sessions/contact_web_scene.h"
+
+#include <algorithm>
+
+namespace pbd {
+
+render::Rgba VirtualFingerColor(int vf) {
+  switch (vf) {
+    case 0: return {0.85f, 0.18f, 0.15f, 1.0f};
+    case 1: return {0.13f, 0.42f, 0.85f, 1.0f};
+    case 2: return {0.16f, 0.62f, 0.27f, 1.0f};
+    default: return {0.45f, 0.45f, 0.48f, 1.0f};
+  }
+}
+
+int FindVirtualFinger(const VirtualFingerConfiguration& best, int finger) {
+  for (size_t k = 0; k < best.vfs.size(); ++k) {
+    const std::vector<int>& f = best.vfs[k].fingers;
+    if (std::find(f.begin(), f.end(), finger) != f.end()) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+void AddContactWeb(const GraspRecognition& grasp, const ContactWebSceneOptions& options, render::Scene* scene) {
+  const render::Rgba edge_color{0.12f, 0.14f, 0.18f, 1.0f};
+  const render::Rgba normal_color{0.10f, 0.55f, 0.60f, 1.0f};
+  // One representative point per finger (its most distal contact) for the web's rim.
+  std::vector<const ContactPoint*> rim;
+  const ContactPoint* palm = nullptr;
+  for (int finger = 0; finger < kNumContactFingers; ++finger) {
+    const ContactPoint* distal = nullptr;
+    for (const ContactPoint& c : grasp.contacts) {
+      if (c.finger != finger) continue;
+      if (distal == nullptr || c.segment > distal->segment) distal = &c;
+    }
+    if (distal == nullptr) continue;
+    if (finger == 0) {
+      palm = distal;
+    } else {
+      rim.push_back(distal);
+    }
+  }
+  // Successive fingers joined; with three or more the rim closes back to the first.
+  const size_t rim_edges = rim.size() >= 3 ? rim.size() : (rim.size() == 2 ? 1 : 0);
+  for (size_t i = 0; i < rim_edges; ++i) {
+    scene->lines.push_back({rim[i]->p_WQ, rim[(i + 1) % rim.size()]->p_WQ, options.edge_width_px, edge_color});
+  }
+  if (palm != nullptr) {
+    for (const ContactPoint* r : rim) scene->lines.push_back({palm->p_WQ, r->p_WQ, options.edge_width_px * 0.6f, edge_color});
+  }
+  for (const ContactPoint& c : grasp.contacts) {
+    // The contacts of one finger, proximal to distal, joined too (the intradigital web).
+    for (const ContactPoint& d : grasp.contacts) {
+      if (d.finger == c.finger && d.segment == c.segment + 1) {
+        scene->lines.push_back({c.p_WQ, d.p_WQ, options.edge_width_px * 0.6f, edge_color});
+      }
+    }
+    const int vf = FindVirtualFinger(grasp.best, c.finger);
+    scene->points.push_back({c.p_WQ, c.finger == 0 ? options.palm_radius : options.point_radius, VirtualFingerColor(vf)});
+    scene->lines.push_back({c.p_WQ, c.p_WQ + options.normal_length * c.n_W.normalized(), 1.5f, normal_color});
+  }
+}
+
+}  // namespace pbd

@@ -1,0 +1,434 @@
+#include "sessions/review.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <system_error>
+
+#include "core/contact_web.h"
+#include "core/error.h"
+#include "core/units.h"
+#include "core/virtual_finger.h"
+#include "io/file_util.h"
+#include "io/review_html.h"
+#include "io/session_json.h"
+#include "render/camera.h"
+#include "render/image.h"
+#include "render/panels.h"
+#include "sessions/contact_web_scene.h"
+#include "sessions/grasp_report.h"
+#include "sessions/review_panels.h"
+#include "sessions/scene_builder.h"
+#include "sessions/segment_report.h"
+#include "sessions/workflow.h"
+
+namespace pbd {
+namespace {
+
+std::string Fixed(double v, int digits) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+// The SegmentationResult the panels draw: the breakpoints in force (with their confidence) and the
+// frame classification they imply.
+SegmentationResult MakeDisplayedSegmentation(const MotionProfiles& profiles, const SessionResults& r) {
+  SegmentationResult out;
+  out.candidates = r.candidates;
+  out.warnings = r.segmentation_warnings;
+  if (r.breakpoints.empty()) return out;
+  std::vector<int> frames;
+  for (const Breakpoint& b : r.breakpoints) frames.push_back(b.frame);
+  out.best = MakeSegmentation(profiles, frames, r.objective);
+  out.best.breakpoints = r.breakpoints;
+  return out;
+}
+
+// The recognition printout of a stored grasp: its contact web, virtual fingers and classification
+// re-derived from the stored contacts (deterministic), printed as `pbd grasp` prints.
+std::string MakePrintout(const GraspRecognition& g, const std::string& name) {
+  GraspReport report;
+  report.path = name;
+  report.name = name;
+  report.web = MakeContactWeb(g.contacts, name);
+  report.mapping = CalcVirtualFingerMapping(report.web);
+  report.classification = g.classification;
+  report.thumb_abduction = g.classification.thumb_abduction;
+  report.oppositions = g.oppositions;
+  return FormatGraspReport(report);
+}
+
+// Renders with the requested renderer; the Embree fallback when EGL cannot start.
+class SceneDrawer {
+ public:
+  SceneDrawer(render::RendererKind kind, int scale) : kind_(kind), scale_(scale) {}
+
+  render::Image Draw(const render::Scene& scene, const render::Camera& camera, int width, int height) {
+    render::RenderOptions o;
+    o.width = width * scale_;
+    o.height = height * scale_;
+    if (renderer_ == nullptr) {
+      try {
+        renderer_ = render::Renderer::Make(kind_);
+      } catch (const render::RendererUnavailable& e) {
+        if (kind_ != render::RendererKind::kEgl) throw;
+        fallback_reason_ = e.what();
+        renderer_ = render::Renderer::Make(render::RendererKind::kEmbree);
+      }
+    }
+    return renderer_->Render(scene, camera, o);
+  }
+  const std::string& fallback_reason() const { return fallback_reason_; }
+
+ private:
+  render::RendererKind kind_;
+  int scale_;
+  std::unique_ptr<render::Renderer> renderer_;
+  std::string fallback_reason_;
+};
+
+render::Camera FrameOn(const render::Scene& scene, render::CameraPreset preset, double aspect, double margin) {
+  return render::MakeFramingCamera(render::CalcSceneBounds(scene), preset, aspect, margin);
+}
+
+// A scene holding only the grasped object and the hand (other objects dropped), for close-ups.
+render::Scene KeepOnly(const render::Scene& scene, const std::string& object_id) {
+  render::Scene out = scene;
+  out.meshes.erase(std::remove_if(out.meshes.begin(), out.meshes.end(),
+                                  [&](const render::SceneMesh& m) {
+                                    return !m.name.empty() && m.name.rfind("palm piece", 0) != 0 && m.name != object_id;
+                                  }),
+                   out.meshes.end());
+  return out;
+}
+
+ReviewFlagLevel Level(bool alert) { return alert ? ReviewFlagLevel::kAlert : ReviewFlagLevel::kWarning; }
+
+}  // namespace
+
+// The recognition frame's hand pose after the §6.3.1 adjustment: rotated by the stored angle about
+// the stored axis through the palm frame's origin (the sensor point the pipeline uses).
+Eigen::Isometry3d AdjustedHandPose(const Eigen::Isometry3d& X_WH, const GraspRecognition& g) {
+  if (g.adjustment_angle == 0) return X_WH;
+  Eigen::Isometry3d R = Eigen::Isometry3d::Identity();
+  R.linear() = Eigen::AngleAxisd(g.adjustment_angle, g.adjustment_axis.normalized()).toRotationMatrix();
+  const Eigen::Vector3d p = X_WH.translation();
+  Eigen::Isometry3d out = X_WH;
+  out.linear() = R.linear() * X_WH.linear();
+  out.translation() = p;
+  return out;
+}
+
+Demonstration MakeDemonstrationWithObjectMotion(const Demonstration& demo, const SessionResults& results) {
+  Demonstration out = demo;
+  const int n = static_cast<int>(demo.frames.size());
+  for (const DemoObject& object : demo.objects) {
+    std::optional<Eigen::Isometry3d> current = object.X_WO_before ? object.X_WO_before : object.X_WO_after;
+    std::vector<std::optional<Eigen::Isometry3d>> pose(n);
+    int k = 0;
+    for (const SubtaskResult& s : results.subtasks) {
+      if (s.object.id != object.id || !s.X_WO_grasp) continue;
+      for (; k < s.grasp_frame && k < n; ++k) pose[k] = current;
+      const Eigen::Isometry3d X_HO = demo.frames[s.grasp_frame].X_WH.inverse() * *s.X_WO_grasp;
+      for (; k <= s.ungrasp_frame && k < n; ++k) pose[k] = demo.frames[k].X_WH * X_HO;
+      current = s.X_WO_release ? s.X_WO_release : pose[std::min(s.ungrasp_frame, n - 1)];
+    }
+    for (; k < n; ++k) pose[k] = current;
+    for (int f = 0; f < n; ++f) {
+      Frame& frame = out.frames[f];
+      const bool tracked = std::any_of(frame.objects.begin(), frame.objects.end(),
+                                       [&](const ObjectPose& p) { return p.object_id == object.id; });
+      if (!tracked && pose[f]) frame.objects.push_back({object.id, *pose[f]});
+    }
+  }
+  return out;
+}
+
+ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const std::filesystem::path& out_dir,
+                               const ReviewOptions& options) {
+  const StoredSession stored = LoadSession(session_path);
+  const PipelineInputs inputs = LoadSessionInputs(stored);
+  Session session = stored.session;
+  const std::string digest =
+      CalcResultsDigest(inputs.content_hash, session.overrides, session.provenance.params, PbdVersion());
+  ReviewResult result;
+  result.stale = digest != session.results.digest || inputs.content_hash != session.recording.content_hash;
+  if (result.stale) {  // show what the inputs give now; the file keeps its stale results
+    session.results = RunPipeline(inputs, session.overrides, session.provenance.params, PbdVersion(), &session.results);
+  }
+  const SessionResults& r = session.results;
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw InputError("cannot create " + out_dir.string() + ": " + ec.message());
+
+  const Demonstration demo = MakeDemonstrationWithObjectMotion(inputs.demo, r);
+  const int n = static_cast<int>(demo.frames.size());
+  const SegmentationResult shown = MakeDisplayedSegmentation(inputs.profiles, r);
+
+  ReviewPage page;
+  page.title = session.recording.name.empty() ? stored.path.stem().string() : session.recording.name;
+  page.session_file = stored.path.filename().string();
+  page.generator = std::string("pbd ") + PbdVersion();
+  page.num_frames = n;
+  page.base_digest = r.digest;
+  for (GraspType t : AllGraspTypes()) page.labels.emplace_back(GraspTypeId(t), GraspLabelName({t, 0}));
+  for (const DemoObject& o : demo.objects) page.objects.push_back(o.id);
+
+  // Status: acceptance, freshness.
+  const Acceptance& acc = session.acceptance;
+  if (result.stale) {
+    page.status = "stale — run pbd refresh";
+    page.status_level = ReviewFlagLevel::kAlert;
+  } else if (acc.state == AcceptanceState::kAccepted && acc.digest == r.digest) {
+    page.status = "accepted by " + acc.by + " on " + acc.at;
+    page.status_level = ReviewFlagLevel::kInfo;
+  } else if (acc.state == AcceptanceState::kRejected) {
+    page.status = "rejected by " + acc.by + " on " + acc.at;
+    page.status_level = ReviewFlagLevel::kAlert;
+  } else {
+    page.status = "awaiting review";
+    page.status_level = ReviewFlagLevel::kWarning;
+  }
+  const double duration = n > 0 ? demo.frames.back().t - demo.frames.front().t : 0.0;
+  page.summary = {
+      {"Recording", session.recording.path + " (" + session.recording.format + ")"},
+      {"Content hash", session.recording.content_hash},
+      {"Frames", std::to_string(n) + " over " + Fixed(duration, 2) + " s (" +
+                     (duration > 0 ? Fixed((n - 1) / duration, 2) : std::string("–")) + " Hz)"},
+      {"Subtasks", std::to_string(r.subtasks.size()) +
+                       (r.segmentation_overridden ? " (operator's breakpoints)" : " (computed, Kang §4.4.2)")},
+      {"Objective E", std::isfinite(r.objective) ? Fixed(r.objective, 5) : std::string("– (conditions not met)")},
+      {"Candidates H0", std::to_string(r.candidates.size())},
+      {"Session", page.session_file + ", revision " + std::to_string(session.revision)},
+      {"Analysed by", "pbd " + session.provenance.pbd_version + " on " + session.provenance.created_at},
+  };
+  if (!acc.comment.empty()) page.summary.push_back({"Decision note", acc.comment});
+
+  // Where to look first.
+  if (result.stale) {
+    page.flags.push_back({ReviewFlagLevel::kAlert,
+                          "The session's stored results are stale (the recording, the overrides or pbd changed). This "
+                          "report shows a fresh run; 'pbd refresh' stores it.", ""});
+  }
+  for (const Breakpoint& b : r.breakpoints) {
+    if (!b.low_confidence) continue;
+    std::string text = std::string(b.kind == Phase::kGrasp ? "Grasp" : "Ungrasp") + " breakpoint of subtask " +
+                       std::to_string(b.subtask) + " at frame " + std::to_string(b.frame) +
+                       " is low-confidence (E worsens by " + Fixed(100 * b.relative_margin, 1) + " % at its best alternative";
+    text += b.alternative_frame >= 0 ? ", frame " + std::to_string(b.alternative_frame) + ")" : ")";
+    page.flags.push_back({ReviewFlagLevel::kAlert, text, "subtask-" + std::to_string(b.subtask)});
+  }
+  for (const std::string& w : r.segmentation_warnings) page.flags.push_back({ReviewFlagLevel::kWarning, w, "profiles"});
+  if (r.subtasks.empty()) {
+    page.flags.push_back({ReviewFlagLevel::kAlert, "No subtask was found: insert one in the editor below.", "editor"});
+  }
+  for (const SubtaskResult& s : r.subtasks) {
+    const std::string anchor = "subtask-" + std::to_string(s.subtask);
+    if (!s.grasp) {
+      page.flags.push_back({ReviewFlagLevel::kAlert, "Subtask " + std::to_string(s.subtask) + ": no grasp recognised",
+                            anchor});
+    }
+    for (const std::string& w : s.warnings) {
+      page.flags.push_back({ReviewFlagLevel::kWarning, "Subtask " + std::to_string(s.subtask) + ": " + w, anchor});
+    }
+    if (s.grasp && s.grasp->next_best && s.grasp->best.c_eff > 0 &&
+        s.grasp->next_best->c_eff > 0.9 * s.grasp->best.c_eff) {
+      page.flags.push_back({ReviewFlagLevel::kWarning,
+                            "Subtask " + std::to_string(s.subtask) + ": the next-best virtual fingers " +
+                                s.grasp->next_best->notation + " are within 10 % of the best " + s.grasp->best.notation,
+                            anchor});
+    }
+  }
+
+  // Overview panels.
+  const int ps = options.scale;
+  std::unique_ptr<render::PanelRenderer> panels;
+  std::string panel_error;
+  try {
+    panels = render::PanelRenderer::Make();
+  } catch (const render::RendererUnavailable& e) {
+    panel_error = e.what();
+  }
+  auto save = [&](const render::Image& image, const std::string& name) {
+    const std::filesystem::path p = out_dir / name;
+    render::SaveImagePng(image, p);
+    result.images.push_back(p);
+  };
+  SceneDrawer drawer(options.renderer, ps);
+  const std::vector<LoadedObject>& objects_for_screen = inputs.objects;
+  const double aspect = 640.0 / 480.0;
+  render::Image first_view;
+  if (panels != nullptr && n >= 2) {
+    render::PanelOptions po;
+    po.width = 1120;
+    po.height = 560;
+    po.scale = ps;
+    save(panels->RenderProfiles(MakeProfilePanelData(inputs.profiles, shown, "Motion profiles — " + page.title), po),
+         "profiles.png");
+    page.overview.push_back({"profiles.png", "motion profiles with breakpoints",
+                             "Normalised fingertip polygon area, hand speed and volume sweep rate (Kang Figs. 15–19); "
+                             "phases shaded, breakpoints g/u (dashed: low confidence).", 1120});
+    if (!shown.best.empty()) {
+      render::PanelOptions to;
+      to.width = 720;
+      to.height = 70 + 34 * (shown.best.num_subtasks + 2);
+      to.scale = ps;
+      save(panels->RenderTable(MakeClassificationTableData(shown.best), to), "classification.png");
+      page.overview.push_back({"classification.png", "frame classification", "Frame classification (Kang Tables 1–2).", 720});
+      render::PanelOptions dopt;
+      dopt.width = 1120;
+      dopt.height = 260;
+      dopt.scale = ps;
+      save(panels->RenderStateDiagram(MakeStateDiagramData(shown.best), dopt), "state_diagram.png");
+      page.overview.push_back({"state_diagram.png", "task state diagram",
+                               "The N-task as states and transitions (Kang Figs. 9–10).", 1120});
+    }
+    // The composed review screen: the first grasp (or the middle frame) in 3-D beside the panels.
+    const int view_frame = !r.subtasks.empty() ? r.subtasks[0].grasp_frame : n / 2;
+    const render::Scene vs = MakeHandObjectScene(demo, view_frame, objects_for_screen);
+    const render::Image view = drawer.Draw(vs, FrameOn(vs, render::CameraPreset::kIso, aspect, 1.05), 640, 480);
+    SegmentReport seg_report;
+    seg_report.path = session.recording.path;
+    seg_report.demo = inputs.demo;
+    seg_report.profiles = inputs.profiles;
+    seg_report.result = shown;
+    render::PanelOptions so;
+    so.width = 1280;
+    so.height = 800;
+    so.scale = ps;
+    save(panels->RenderReviewScreen(MakeReviewScreenData(page.title, inputs.profiles, shown, view,
+                                                         MakeTextPanelData(FormatSegmentReport(seg_report),
+                                                                           "Segmentation printout")),
+                                    so),
+         "review_screen.png");
+    page.overview.push_back({"review_screen.png", "review screen",
+                             "The review screen: 3-D view, profiles, classification and task structure.", 1120});
+  } else if (!panel_error.empty()) {
+    page.flags.push_back({ReviewFlagLevel::kWarning, "Panels not drawn (" + panel_error + "); tables below.", "profiles"});
+  }
+  if (!shown.best.empty()) {
+    page.table_header = {"i", "P_i", "g_i", "M_i", "u_i"};
+    for (int i = 0; i < shown.best.num_subtasks; ++i) {
+      const SubtaskFrames& st = shown.best.subtasks[i];
+      page.table_rows.push_back({std::to_string(i + 1), FormatFrameSet(st.pregrasp), std::to_string(st.grasp),
+                                 FormatFrameSet(st.manipulation), std::to_string(st.ungrasp)});
+    }
+    page.table_rows.push_back({"D", FormatFrameSet(shown.best.depart), "", "", ""});
+  }
+
+  // Per subtask.
+  const std::vector<LoadedObject>& objects = inputs.objects;
+  for (const SubtaskResult& s : r.subtasks) {
+    ReviewSubtaskSection sec;
+    sec.subtask = s.subtask;
+    const std::string tag = "subtask" + std::to_string(s.subtask);
+    sec.heading = "Subtask " + std::to_string(s.subtask) + " — " + GraspLabelName(s.label) +
+                  (s.object.id.empty() ? std::string() : " of " + s.object.id);
+    sec.grasp_frame = s.grasp_frame;
+    sec.ungrasp_frame = s.ungrasp_frame;
+    sec.label = GraspTypeId(s.label.type);
+    sec.label_overridden = s.label_overridden;
+    sec.object = s.object.id;
+    const Breakpoint& bg = r.breakpoints[2 * (s.subtask - 1)];
+    const Breakpoint& bu = r.breakpoints[2 * (s.subtask - 1) + 1];
+    auto conf = [](const Breakpoint& b) {
+      if (!std::isfinite(b.relative_margin)) return std::string("operator's");
+      return Fixed(100 * b.relative_margin, 1) + " % margin" + (b.low_confidence ? " (LOW)" : "");
+    };
+    sec.facts = {
+        {"Grasp frame g", std::to_string(s.grasp_frame) + " (t = " + Fixed(demo.frames[s.grasp_frame].t, 2) + " s, " +
+                              conf(bg) + ")"},
+        {"Ungrasp frame u", std::to_string(s.ungrasp_frame) + " (t = " + Fixed(demo.frames[s.ungrasp_frame].t, 2) +
+                                " s, " + conf(bu) + ")"},
+        {"Grasped object", s.object.id.empty() ? std::string("none")
+                                               : s.object.id + (s.object.overridden ? " (operator's choice)"
+                                                                                    : " (" + Fixed(100 * s.object.distance, 1) +
+                                                                                          " cm from the fingertip centroid)")},
+        {"Grasp", GraspLabelName(s.label) + (s.label_overridden ? " (operator's label)" : "")},
+    };
+    if (s.grasp) {
+      const GraspRecognition& g = *s.grasp;
+      sec.facts.push_back({"Virtual fingers", g.best.notation + ", C_eff = " + Fixed(g.best.c_eff, 4) +
+                                                  (g.next_best ? "; next " + g.next_best->notation + " " +
+                                                                     Fixed(g.next_best->c_eff, 4)
+                                                               : std::string())});
+      sec.facts.push_back({"Contact code", g.contact_code + " (N0 = " + std::to_string(g.n0) +
+                                               ", N1 = " + std::to_string(g.n1) + (g.volar ? ", volar" : "") + ")"});
+      if (g.adjustment_angle > 0) {
+        sec.facts.push_back({"Hand-pose adjustment", Fixed(RadToDeg(g.adjustment_angle), 2) + "° (objective " +
+                                                         Fixed(100 * g.adjustment_before, 2) + " → " +
+                                                         Fixed(100 * g.adjustment_after, 2) + " cm)"});
+      }
+      if (s.label_overridden && g.classification.label.type != s.label.type) {
+        sec.flags.push_back({ReviewFlagLevel::kInfo,
+                             "Recognised as " + GraspLabelName(g.classification.label) + "; the operator's label is in force.",
+                             ""});
+      }
+      sec.printout = MakePrintout(g, page.title + " subtask " + std::to_string(s.subtask));
+    }
+    for (const RepetitiveMotionSummary& m : s.repetitive_motion) {
+      sec.facts.push_back({"Repetitive motion", "frames " + std::to_string(m.first_frame) + "–" +
+                                                    std::to_string(m.last_frame) + ": " + Fixed(m.turns, 1) +
+                                                    " turns at " + Fixed(m.frequency_hz, 2) + " Hz over " +
+                                                    Fixed(m.duration_s, 1) + " s about (" + Fixed(m.axis_W.x(), 2) +
+                                                    ", " + Fixed(m.axis_W.y(), 2) + ", " + Fixed(m.axis_W.z(), 2) +
+                                                    ") — a screw-turning hint (Kang §6.7)"});
+    }
+    if (bg.low_confidence || bu.low_confidence) {
+      sec.flags.push_back({Level(true), "A breakpoint of this subtask is low-confidence: check it against the profiles.", ""});
+    }
+    // 3-D: the grasp frame, whole scene, and a close-up with the contact web.
+    const int shown_frame = s.grasp ? s.grasp->frame : s.grasp_frame;
+    Demonstration adjusted = demo;
+    if (s.grasp) adjusted.frames[shown_frame].X_WH = AdjustedHandPose(demo.frames[shown_frame].X_WH, *s.grasp);
+    const render::Scene scene = KeepOnly(MakeHandObjectScene(adjusted, shown_frame, objects), s.object.id);
+    save(drawer.Draw(scene, FrameOn(scene, render::CameraPreset::kIso, aspect, 1.05), 640, 480), tag + "_grasp.png");
+    sec.images.push_back({tag + "_grasp.png", "grasp",
+                          "Frame " + std::to_string(shown_frame) + ": the grasp as recognised (g = " +
+                              std::to_string(s.grasp_frame) + ").", 480});
+    if (s.grasp) {
+      // The object, the contact web and the hand as a thin skeleton, so the contacts are not hidden.
+      const render::Scene at_k = MakeHandObjectScene(adjusted, s.grasp->frame, objects);
+      render::Scene web;
+      for (const render::SceneMesh& m : at_k.meshes) {
+        if (m.name == s.object.id) web.meshes.push_back(m);
+      }
+      for (render::SceneMesh& m : web.meshes) m.color = {0.80f, 0.84f, 0.90f, 1.0f};
+      for (const render::SceneCapsule& c : at_k.capsules) {
+        web.lines.push_back({c.p_WA, c.p_WB, 3.0f, {0.78f, 0.55f, 0.42f, 1.0f}});
+      }
+      AddContactWeb(*s.grasp, {}, &web);
+      save(drawer.Draw(web, FrameOn(web, render::CameraPreset::kIso, aspect, 1.02), 640, 480), tag + "_contact_web.png");
+      sec.images.push_back({tag + "_contact_web.png", "contact web",
+                            "Contact web at frame " + std::to_string(s.grasp->frame) +
+                                " (Kang §5.4.1): contacts coloured by virtual finger (VF1 red, VF2 blue, VF3 green), "
+                                "the palm point larger, object normals teal, the hand as its bone axes.", 480});
+    }
+    // Key frames of the subtask: mid-reach, mid-manipulation, the release.
+    const int reach_start = s.subtask == 1 ? 0 : r.subtasks[s.subtask - 2].ungrasp_frame;
+    const std::vector<std::pair<int, std::string>> keys = {
+        {(reach_start + s.grasp_frame) / 2, "mid-reach"},
+        {(s.grasp_frame + s.ungrasp_frame) / 2, "manipulation"},
+        {s.ungrasp_frame, "release"}};
+    for (const auto& [frame, what] : keys) {
+      const render::Scene ks = MakeHandObjectScene(demo, frame, objects);
+      const std::string file = tag + "_frame" + std::to_string(frame) + ".png";
+      save(drawer.Draw(ks, FrameOn(ks, render::CameraPreset::kIso, aspect, 1.05), 320, 240), file);
+      sec.images.push_back({file, what, "Frame " + std::to_string(frame) + ": " + what + ".", 320});
+    }
+    page.subtasks.push_back(std::move(sec));
+  }
+  if (!drawer.fallback_reason().empty()) {
+    page.flags.push_back({ReviewFlagLevel::kInfo, "3-D views drawn by the Embree fallback: " + drawer.fallback_reason(), ""});
+  }
+  result.index = out_dir / "index.html";
+  WriteFileAtomic(result.index, WriteReviewHtml(page));
+  std::filesystem::remove(out_dir / "index.html.bak", ec);
+  return result;
+}
+
+}  // namespace pbd

@@ -1,0 +1,42 @@
+#pragma once
+// `pbd review`: the review report of a session (docs/sessions.md "Report") — a self-contained
+// folder (index.html + PNG images) that opens from file:// with no network: the motion profiles
+// with breakpoints and phase bands, the frame classification, the task's state diagram, a composed
+// review screen, and per subtask the grasp frame in 3-D with its contact web, the recognition
+// printout, key frames of the demonstration, confidence flags that say where to look first, and an
+// override editor that exports an overrides file for `pbd override --from`.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/session.h"
+#include "render/renderer.h"
+#include "sessions/pipeline.h"
+
+namespace pbd {
+
+struct ReviewOptions {
+  render::RendererKind renderer = render::RendererKind::kEgl;
+  int scale = 1;  ///< image scale for high-DPI screens (1..3)
+};
+
+struct ReviewResult {
+  std::filesystem::path index;                 ///< <out>/index.html
+  std::vector<std::filesystem::path> images;   ///< every image written
+  bool stale = false;                          ///< the session's results do not match its inputs
+};
+
+/// Writes the report of the session at `session_path` into `out_dir` (created; existing report
+/// files replaced). A stale session (recording, overrides or pbd changed since its results) is
+/// reported as such, from its inputs re-run in memory (the session file is not changed). Throws
+/// InputError for a bad session or recording, RendererUnavailable when neither drawing path works.
+ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const std::filesystem::path& out_dir,
+                               const ReviewOptions& options);
+
+/// The demonstration with every object's pose filled in at every frame from the results: tracked
+/// poses kept; otherwise the pose before the task, carried with the hand from each grasp to its
+/// ungrasp (Kang §6.3.2) and left at the release pose after it.
+Demonstration MakeDemonstrationWithObjectMotion(const Demonstration& demo, const SessionResults& results);
+
+}  // namespace pbd

@@ -1,0 +1,94 @@
+#pragma once
+// The operator-verification workflow (docs/sessions.md): analyze → review → override → accept →
+// emit. Every command that changes a session reads it, changes it in memory, re-runs what the
+// change affects, and writes it back atomically — refusing when the file changed on disk since it
+// was read, and leaving the session byte-identical when anything fails.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/session.h"
+#include "io/commands_json.h"
+#include "sessions/pipeline.h"
+
+namespace pbd {
+
+/// A session as read from disk, with what is needed to write it back safely.
+struct StoredSession {
+  std::filesystem::path path;
+  std::string file_hash;  ///< CalcContentHash of the bytes read (empty: not on disk yet)
+  Session session;
+};
+
+/// Reads and parses a session file. Throws InputError.
+StoredSession LoadSession(const std::filesystem::path& path);
+
+/// Writes `stored.session` with revision + 1 through WriteFileAtomic (temporary file, flush, fsync,
+/// rename; the previous version kept as `<path>.bak`). Throws InputError "<path>: changed on disk
+/// since it was read (revision <r>); re-run the command" when the file's bytes differ from those
+/// read, or when the file exists but `stored` was never read from it. Updates stored.file_hash.
+void SaveSession(StoredSession* stored);
+
+/// The current time as ISO 8601 UTC, or SOURCE_DATE_EPOCH's when that is set (reproducible runs).
+std::string CurrentTimestamp();
+
+/// Resolves the session's recording (inside the session's folder or the installed assets) and
+/// loads the pipeline inputs. Throws InputError when the path escapes, or the file is missing.
+PipelineInputs LoadSessionInputs(const StoredSession& stored);
+
+struct AnalyzeOptions {
+  PipelineParams params;
+  bool overwrite = false;  ///< replace an existing session (its overrides and acceptance are lost)
+};
+
+/// `pbd analyze`: a new session at `session_path` for `recording`. Throws InputError when the
+/// session exists and !options.overwrite, or the recording lies outside the session's folder and
+/// the assets (io/model_reference.h MakeSessionRecordingPath).
+StoredSession AnalyzeRecording(const std::filesystem::path& recording, const std::filesystem::path& session_path,
+                               const AnalyzeOptions& options);
+
+/// What a change did.
+struct ChangeReport {
+  PipelineRunReport run;
+  std::vector<std::string> changes;  ///< DiffSessions of before and after
+};
+
+/// Applies `edit` to the session's overrides, validates them against the recording (breakpoints
+/// inside it and in phase order, labels from the taxonomy, objects of the recording, subtasks that
+/// exist), re-runs what they affect and saves. Throws InputError — and writes nothing — when any
+/// part is invalid, or when edit.base_digest is set and differs from the session's results digest
+/// (the edit was made against other results).
+ChangeReport ApplyOverrides(const std::filesystem::path& session_path, const OverrideEdit& edit);
+
+/// Re-runs the pipeline against the current recording, overrides and parameters (after a hand edit
+/// of the overrides, or a new pbd) and saves.
+ChangeReport RefreshSession(const std::filesystem::path& session_path);
+
+/// `pbd accept` / `pbd reject`: records the decision for the whole task (subtask 0) or one subtask,
+/// bound to the current results (Acceptance::digest). Throws InputError when the results are stale
+/// (accepting what was not reviewed) or the subtask does not exist.
+void DecideSession(const std::filesystem::path& session_path, AcceptanceState state, int subtask,
+                   const std::string& by, const std::string& comment);
+
+/// The digest an acceptance of one subtask is bound to: its inputs and the label in force.
+std::string SubtaskDecisionDigest(const SubtaskResult& subtask);
+
+/// Why the session cannot be emitted (empty: it can). Checks, in order: the task is accepted, on
+/// the current results, and no subtask is rejected; the recording's bytes still match; the results
+/// digest matches the current inputs; re-running the pipeline gives the stored results.
+std::vector<std::string> CheckEmitGate(const StoredSession& stored, const PipelineInputs& inputs);
+
+/// `pbd emit`: the robot commands file (docs/sessions.md "Commands"). Throws InputError listing
+/// CheckEmitGate's reasons when the session may not be emitted.
+void EmitCommands(const std::filesystem::path& session_path, const std::filesystem::path& out);
+
+/// The commands of a session (no gate check; EmitCommands checks): per subtask approach (the hand
+/// pose at the grasp frame), grasp (the label in force and its virtual fingers), move (the object's
+/// poses through the manipulation, to its release pose), release; then depart (the last frame).
+CommandsFile MakeCommandsFile(const StoredSession& stored, const PipelineInputs& inputs);
+
+/// What changed from `before` to `after`, one line each ("subtask 2: grasp frame 14 → 16", ...).
+std::vector<std::string> DiffSessions(const Session& before, const Session& after);
+
+}  // namespace pbd

@@ -1,0 +1,138 @@
+// End-to-end test of the review report in headless Chromium, and JSON Schema validation (ajv) of
+// every file pbd emits. Run by ctest (tests/CMakeLists.txt):
+//   node report.test.mjs <pbd executable> <scratch folder> <repository root>
+// It synthesizes a 3-task recording, analyses it, reviews it, opens the report from file:// with
+// the network blocked, checks that it loads with no console errors and every image is present,
+// moves a breakpoint and picks a label in the page's editor, exports the overrides, applies them
+// with `pbd override --from`, checks the session changed as asked, then accepts and emits, and
+// validates the session, the overrides, the commands and the bundled recordings against
+// docs/schemas/.
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import path from 'node:path';
+import { pathToFileURL } from 'node:url';
+import Ajv2020 from 'ajv/dist/2020.js';
+import { chromium } from 'playwright-core';
+
+const [pbd, scratch, root] = process.argv.slice(2);
+if (!pbd || !scratch || !root) {
+  console.error('usage: node report.test.mjs <pbd> <scratch> <repo root>');
+  process.exit(2);
+}
+let failures = 0;
+function check(ok, what) {
+  if (ok) {
+    console.log(`ok   ${what}`);
+  } else {
+    console.log(`FAIL ${what}`);
+    failures++;
+  }
+}
+function run(...args) {
+  return execFileSync(pbd, args, { cwd: scratch, encoding: 'utf8', env: { ...process.env, SOURCE_DATE_EPOCH: '1765530000' } });
+}
+
+fs.rmSync(scratch, { recursive: true, force: true });
+fs.mkdirSync(scratch, { recursive: true });
+
+// --- JSON Schemas --------------------------------------------------------------------------
+const ajv = new Ajv2020({ allErrors: true, strict: true });
+const schemas = {};
+for (const name of ['recording', 'session', 'overrides', 'commands']) {
+  schemas[name] = ajv.compile(JSON.parse(fs.readFileSync(path.join(root, 'docs', 'schemas', `${name}.schema.json`), 'utf8')));
+}
+function validate(kind, file) {
+  const doc = JSON.parse(fs.readFileSync(file, 'utf8'));
+  const ok = schemas[kind](doc);
+  check(ok, `${path.basename(file)} matches ${kind}.schema.json` + (ok ? '' : `: ${ajv.errorsText(schemas[kind].errors)}`));
+  return doc;
+}
+
+// --- Pipeline ------------------------------------------------------------------------------
+run('synth', 'task.json', '-n', '3', '--seed', '4');
+validate('recording', path.join(scratch, 'task.json'));
+for (const f of fs.readdirSync(path.join(root, 'assets', 'recordings'))) {
+  if (f.endsWith('.json') && !f.endsWith('.truth.json')) validate('recording', path.join(root, 'assets', 'recordings', f));
+}
+run('analyze', 'task.json', '-o', 'task.session.json');
+const session0 = validate('session', path.join(scratch, 'task.session.json'));
+run('review', 'task.session.json', '-o', 'report');
+
+// --- The report in Chromium ----------------------------------------------------------------
+const profile = fs.mkdtempSync(path.join(scratch, 'chromium-'));
+const context = await chromium.launchPersistentContext(profile, {
+  executablePath: process.env.PBD_CHROMIUM || '/usr/bin/chromium',
+  headless: true,
+  acceptDownloads: true,
+  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
+         '--disable-component-update', '--disable-sync'],
+});
+const page = await context.newPage();
+const consoleErrors = [];
+const external = [];
+page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+page.on('pageerror', (e) => consoleErrors.push(String(e)));
+await page.route('**/*', (route) => {
+  const url = route.request().url();
+  if (url.startsWith('file:') || url.startsWith('blob:') || url.startsWith('data:')) return route.continue();
+  external.push(url);
+  return route.abort();
+});
+await page.goto(pathToFileURL(path.join(scratch, 'report', 'index.html')).href, { waitUntil: 'load' });
+// Lazy images: scroll everything into view, then wait until each has loaded.
+await page.evaluate(async () => {
+  for (const img of document.images) img.loading = 'eager';
+  await Promise.all([...document.images].map((img) => img.decode().catch(() => null)));
+});
+const images = await page.evaluate(() => [...document.images].map((img) => ({ src: img.getAttribute('src'), w: img.naturalWidth })));
+check(images.length >= 3 + 3 * 5, `report has ${images.length} images (profiles, table, diagram, 5 per subtask)`);
+for (const im of images) check(im.w > 0, `image ${im.src} loaded`);
+check(consoleErrors.length === 0, `no console errors${consoleErrors.length ? ': ' + consoleErrors.join(' | ') : ''}`);
+check(external.length === 0, `no network requests${external.length ? ': ' + external.join(', ') : ''}`);
+const status = await page.textContent('#status');
+check(status.includes('awaiting review'), `status says awaiting review (${status})`);
+
+// --- The editor ---------------------------------------------------------------------------
+const g2 = session0.results.subtasks[1].grasp_frame;
+await page.fill('#grasp-2', String(g2 + 1));
+await page.selectOption('#label-3', 'tripod');
+// An invalid edit disables the export and says why.
+await page.fill('#ungrasp-1', '0');
+check(await page.isDisabled('#export-overrides'), 'export disabled for a frame outside the recording');
+check((await page.textContent('#editor-error')).includes('outside'), 'the editor says why');
+await page.fill('#ungrasp-1', String(session0.results.subtasks[0].ungrasp_frame));
+check(!(await page.isDisabled('#export-overrides')), 'export enabled again');
+const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-overrides')]);
+const exported = path.join(scratch, 'overrides.json');
+await download.saveAs(exported);
+const textarea = await page.inputValue('#overrides-output');
+check(textarea === fs.readFileSync(exported, 'utf8'), 'downloaded overrides equal the shown text');
+await context.close();
+fs.rmSync(profile, { recursive: true, force: true });
+
+const overrides = validate('overrides', exported);
+check(overrides.base_digest === session0.results.digest, 'the export is bound to the reviewed results');
+run('override', 'task.session.json', '--from', 'overrides.json');
+const session1 = validate('session', path.join(scratch, 'task.session.json'));
+check(session1.results.subtasks[1].grasp_frame === g2 + 1, `subtask 2 grasp moved to ${g2 + 1}`);
+check(session1.results.subtasks[2].label.type === 'tripod' && session1.results.subtasks[2].label.overridden,
+      'subtask 3 labelled tripod by the operator');
+check(session1.results.subtasks[0].grasp_frame === session0.results.subtasks[0].grasp_frame, 'subtask 1 unchanged');
+// The same export again is refused: it was made against the results before the override.
+let refused = false;
+try { run('override', 'task.session.json', '--from', 'overrides.json'); } catch (e) { refused = e.status === 1; }
+check(refused, 'a stale export is refused');
+
+// --- Accept and emit ----------------------------------------------------------------------
+let emitRefused = false;
+try { run('emit', 'task.session.json', '-o', 'commands.json'); } catch (e) { emitRefused = e.status === 1; }
+check(emitRefused && !fs.existsSync(path.join(scratch, 'commands.json')), 'emit refused before acceptance');
+run('review', 'task.session.json', '-o', 'report');
+run('accept', 'task.session.json', '--by', 'browser-test');
+run('emit', 'task.session.json', '-o', 'commands.json');
+const commands = validate('commands', path.join(scratch, 'commands.json'));
+check(commands.commands.filter((c) => c.op === 'grasp').length === 3, 'three grasp commands');
+validate('session', path.join(scratch, 'task.session.json'));
+
+console.log(failures === 0 ? 'all browser checks passed' : `${failures} browser check(s) failed`);
+process.exit(failures === 0 ? 0 : 1);

@@ -1,0 +1,103 @@
+#include "core/collision.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/primitive_shapes.h"
+
+namespace pbd {
+namespace {
+
+// A 2 × 2 × 2 cm box, O at the centre of its footprint: x, y in [-1, 1] cm, z in [0, 2] cm.
+CollisionObject MakeBoxObject() { return CollisionObject::Make(MakeBox(0.02, 0.02, 0.02), "box"); }
+
+TEST(CollisionTest, CapsuleAboveBoxHasHandComputedDistanceAndNearestPoints) {
+  const CollisionObject box = MakeBoxObject();
+  // Horizontal capsule along x at z = 5 cm, radius 1 cm: 2 cm above the top face (z = 2 cm).
+  const SurfaceDistance d = box.CalcCapsuleDistance({-0.005, 0, 0.05}, {0.005, 0, 0.05}, 0.01);
+  EXPECT_FALSE(d.penetrating);
+  EXPECT_NEAR(d.distance, 0.02, 1e-6);  // FCL's GJK tolerance
+  EXPECT_NEAR(d.p_OQ.z(), 0.02, 1e-6);
+  EXPECT_NEAR(d.p_OS.z(), 0.04, 1e-6);
+  EXPECT_NEAR(d.n_O.z(), 1.0, 1e-9);
+  EXPECT_LE(std::abs(d.p_OQ.x()), 0.005 + 1e-6);
+}
+
+TEST(CollisionTest, SideNormalIsOutward) {
+  const CollisionObject box = MakeBoxObject();
+  const SurfaceDistance d = box.CalcPointDistance({0.03, 0.002, 0.01});
+  EXPECT_NEAR(d.distance, 0.02, 1e-6);
+  EXPECT_NEAR(d.p_OQ.x(), 0.01, 1e-6);
+  EXPECT_NEAR(d.p_OQ.y(), 0.002, 1e-6);
+  EXPECT_NEAR(d.p_OS.x(), 0.03, 1e-9);
+  EXPECT_NEAR(d.n_O.x(), 1.0, 1e-9);
+}
+
+TEST(CollisionTest, CylinderDistanceUsesInterpolatedNormals) {
+  const CollisionObject cyl = CollisionObject::Make(MakeCylinder(0.033, 0.15, 256), "cylinder");
+  const Eigen::Vector3d dir = Eigen::Vector3d(1, 1, 0).normalized();
+  const SurfaceDistance d = cyl.CalcCapsuleDistance(0.05 * dir + Eigen::Vector3d(0, 0, 0.05),
+                                                    0.05 * dir + Eigen::Vector3d(0, 0, 0.10), 0.008);
+  // 5 cm from the axis, radius 3.3 cm, capsule radius 0.8 cm: 0.9 cm (to the 256-gon: within 3e-5 m).
+  EXPECT_NEAR(d.distance, 0.009, 3e-5);
+  EXPECT_NEAR(d.n_O.dot(dir), 1.0, 1e-3);
+  EXPECT_NEAR(d.n_O.z(), 0.0, 1e-9);
+}
+
+TEST(CollisionTest, CrossingAndInsideArePenetrating) {
+  const CollisionObject box = MakeBoxObject();
+  const SurfaceDistance crossing = box.CalcCapsuleDistance({0, 0, 0.015}, {0, 0, 0.03}, 0.002);
+  EXPECT_TRUE(crossing.penetrating);
+  EXPECT_LE(crossing.distance, 0.0);
+  EXPECT_TRUE(box.CheckCapsuleCollision({0, 0, 0.015}, {0, 0, 0.03}, 0.002));
+  // Wholly inside: no surface crossing, but the signed distance says inside: the axis end is 8 mm
+  // below the top face, plus the 1 mm radius.
+  const SurfaceDistance inside = box.CalcCapsuleDistance({0, 0, 0.01}, {0, 0, 0.012}, 0.001);
+  EXPECT_TRUE(inside.penetrating);
+  EXPECT_NEAR(inside.distance, -0.009, 1e-6);
+  EXPECT_FALSE(box.CheckCapsuleCollision({0, 0, 0.01}, {0, 0, 0.012}, 0.001));
+  EXPECT_FALSE(box.CheckCapsuleCollision({0, 0, 0.03}, {0, 0, 0.04}, 0.005));
+}
+
+TEST(CollisionTest, ConvexHullDistanceAndCollision) {
+  const CollisionObject box = MakeBoxObject();
+  std::vector<Eigen::Vector3d> cube;  // 1 cm cube, bottom face 3 cm above the box top
+  for (int i = 0; i < 8; ++i) cube.emplace_back((i & 1) * 0.01, ((i >> 1) & 1) * 0.01, 0.05 + ((i >> 2) & 1) * 0.01);
+  const SurfaceDistance d = box.CalcConvexDistance(cube);
+  EXPECT_NEAR(d.distance, 0.03, 1e-6);
+  EXPECT_FALSE(box.CheckConvexCollision(cube));
+  for (Eigen::Vector3d& v : cube) v.z() -= 0.035;
+  EXPECT_TRUE(box.CheckConvexCollision(cube));
+  EXPECT_THROW(box.CalcConvexDistance({cube[0], cube[1], cube[2]}), InputError);
+}
+
+TEST(CollisionTest, BoundsDistanceIsALowerBound) {
+  const CollisionObject box = MakeBoxObject();
+  EXPECT_NEAR(box.CalcBoundsDistance({0.04, 0.05, 0.01}), std::hypot(0.03, 0.04), 1e-12);
+  EXPECT_EQ(box.CalcBoundsDistance({0, 0, 0.01}), 0.0);
+}
+
+TEST(CollisionTest, BadInputThrowsOneLineMessages) {
+  EXPECT_THROW(CollisionObject::Make(TriangleMesh{}, "empty.obj"), InputError);
+  try {
+    CollisionObject::Make(TriangleMesh{}, "empty.obj");
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::StartsWith("empty.obj"));
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+  }
+  const CollisionObject box = MakeBoxObject();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(box.CalcCapsuleDistance({nan, 0, 0}, {0, 0, 0}, 0.01), InputError);
+  EXPECT_THROW(box.CalcCapsuleDistance({0, 0, 0}, {0, 0, 0}, -1.0), InputError);
+}
+
+TEST(CollisionTest, MovedObjectKeepsItsModel) {
+  CollisionObject a = MakeBoxObject();
+  const CollisionObject b = std::move(a);
+  EXPECT_EQ(b.mesh().triangles.size(), MakeBox(0.02, 0.02, 0.02).triangles.size());
+  EXPECT_NEAR(b.bounds().max.z(), 0.02, 1e-12);
+}
+
+}  // namespace
+}  // namespace pbd

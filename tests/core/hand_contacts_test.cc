@@ -1,0 +1,158 @@
+#include "core/hand_contacts.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/primitive_shapes.h"
+#include "core/units.h"
+
+namespace pbd {
+namespace {
+
+// A flat slab (top at z = 2 cm) under the flat, palm-down hand (dorsal +z_W), the hand's lowest
+// point 2 mm above it.
+struct SlabScene {
+  HandModel model = HandModel::Make({});
+  CollisionObject slab = CollisionObject::Make(MakeBox(0.30, 0.30, 0.02), "slab");
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+  double palm_gap = 0;  // palm's effective point above the slab (m)
+  SlabScene() {
+    const HandPose pose = model.CalcForwardKinematics(HandJoints::Zero());
+    double low = pose.p_HP.z();
+    for (const PosedSegment& s : pose.segments) low = std::min({low, s.p_HA.z() - s.radius, s.p_HB.z() - s.radius});
+    for (const PalmPiece& piece : model.palm())
+      for (const Eigen::Vector3d& v : piece.p_HV) low = std::min(low, v.z());
+    X_WH.translation() = Eigen::Vector3d(-pose.p_HP.x(), -pose.p_HP.y(), 0.022 - low);
+    palm_gap = pose.p_HP.z() - low + 0.002;
+  }
+};
+
+TEST(HandContactsTest, FlatHandOnSlabTouchesWithPalmAndFingersAlongUpNormal) {
+  SlabScene s;
+  const HandContacts c = CalcHandContacts(s.model, HandJoints::Zero(), s.X_WH, s.slab, s.X_WO);
+  ASSERT_EQ(c.parts.size(), static_cast<size_t>(kNumHandParts));
+  EXPECT_FALSE(c.penetrating);
+  ASSERT_FALSE(c.contacts.empty());
+  EXPECT_EQ(c.contacts[0].finger, 0);
+  // The palm's contact: the slab point under its effective point, normal +z.
+  const Eigen::Vector3d p_WP = s.X_WH * s.model.CalcForwardKinematics(HandJoints::Zero()).p_HP;
+  EXPECT_NEAR(c.contacts[0].p_WQ.z(), 0.02, 1e-9);
+  EXPECT_NEAR(c.contacts[0].p_WQ.x(), p_WP.x(), 1e-9);
+  EXPECT_NEAR(c.contacts[0].p_WQ.y(), p_WP.y(), 1e-9);
+  for (const ContactPoint& k : c.contacts) {
+    EXPECT_NEAR(k.n_W.z(), 1.0, 1e-9);
+    EXPECT_FALSE(k.f_W.has_value());
+  }
+  // Every part's distance agrees with the geometry: surface above z = 2 cm.
+  const HandPose pose = s.model.CalcForwardKinematics(HandJoints::Zero());
+  for (int i = 0; i < kNumSegments; ++i) {
+    const PosedSegment& seg = pose.segments[i];
+    const double low = std::min((s.X_WH * seg.p_HA).z(), (s.X_WH * seg.p_HB).z()) - seg.radius;
+    // Exact within tolerance; beyond it a cheap lower bound (the object's box) may stand in.
+    if (low - 0.02 <= 0.01) {
+      EXPECT_NEAR(c.parts[i + 1].distance, low - 0.02, 1e-6) << i;
+    } else {
+      EXPECT_LE(c.parts[i + 1].distance, low - 0.02 + 1e-6) << i;
+    }
+    EXPECT_EQ(c.parts[i + 1].touching, low - 0.02 <= 0.01) << i;
+  }
+  // Sorted by (finger, segment).
+  for (size_t k = 1; k < c.contacts.size(); ++k) {
+    EXPECT_LT(c.contacts[k - 1].finger * 3 + c.contacts[k - 1].segment, c.contacts[k].finger * 3 + c.contacts[k].segment);
+  }
+}
+
+TEST(HandContactsTest, ToleranceDecidesTouching) {
+  SlabScene s;
+  HandContactParams tight;
+  tight.tolerance = 0.001;
+  // The hand's lowest point is 2 mm above the slab: nothing within 1 mm.
+  const HandContacts c = CalcHandContacts(s.model, HandJoints::Zero(), s.X_WH, s.slab, s.X_WO, tight);
+  EXPECT_TRUE(c.contacts.empty());
+  double nearest = 1;
+  for (const HandPartProximity& p : c.parts) nearest = std::min(nearest, p.distance);
+  EXPECT_NEAR(nearest, 0.002, 1e-6);
+}
+
+TEST(HandContactsTest, MeasuredForcesAreSplitOverTheFingersContactsAlongTheInwardNormal) {
+  SlabScene s;
+  HandContactParams p;
+  p.finger_forces = std::array<double, kNumContactFingers>{2.0, 3.0, 3.0, 3.0, 3.0, 3.0};
+  const HandContacts c = CalcHandContacts(s.model, HandJoints::Zero(), s.X_WH, s.slab, s.X_WO, p);
+  std::array<int, kNumContactFingers> count{};
+  for (const ContactPoint& k : c.contacts) ++count[k.finger];
+  for (const ContactPoint& k : c.contacts) {
+    ASSERT_TRUE(k.f_W.has_value());
+    EXPECT_NEAR(k.f_W->z(), -(*p.finger_forces)[k.finger] / count[k.finger], 1e-12);
+  }
+}
+
+TEST(HandContactsTest, ThumbAbductionIsTheMetacarpalElevationOutOfThePalmPlane) {
+  for (Handedness h : {Handedness::kRight, Handedness::kLeft}) {
+    HandModelParams mp;
+    mp.handedness = h;
+    const HandModel model = HandModel::Make(mp);
+    for (double flex : {-10.0, 0.0, 30.0}) {
+      for (double abd : {0.0, 20.0, 45.0, 65.0}) {
+        HandJoints q = HandJoints::Zero();
+        q[kThumbCmcFlex] = DegToRad(flex);
+        q[kThumbCmcAbd] = DegToRad(abd);
+        q[kThumbMcp] = DegToRad(30);  // distal joints do not change it
+        EXPECT_NEAR(CalcThumbAbduction(model, q), DegToRad(abd), 1e-12);
+      }
+    }
+  }
+}
+
+TEST(HandContactsTest, BadInputThrowsOneLineInputErrors) {
+  SlabScene s;
+  HandJoints q = HandJoints::Zero();
+  q[kIndexPip] = std::numeric_limits<double>::quiet_NaN();
+  try {
+    CalcHandContacts(s.model, q, s.X_WH, s.slab, s.X_WO);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "hand contacts: joint 'index_pip': expected a finite angle, got nan");
+  }
+  Eigen::Isometry3d sheared = s.X_WH;
+  sheared.linear()(0, 1) = 0.1;
+  try {
+    CalcHandContacts(s.model, HandJoints::Zero(), sheared, s.slab, s.X_WO);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::StartsWith("hand contacts: X_WH: expected a rigid transform"));
+  }
+  Eigen::Isometry3d mirrored = s.X_WO;
+  mirrored.linear()(2, 2) = -1;
+  EXPECT_THROW(CalcHandContacts(s.model, HandJoints::Zero(), s.X_WH, s.slab, mirrored), InputError);
+  HandContactParams p;
+  p.tolerance = 0;
+  EXPECT_THROW(CalcHandContacts(s.model, HandJoints::Zero(), s.X_WH, s.slab, s.X_WO, p), InputError);
+  HandContactParams f;
+  f.finger_forces = std::array<double, kNumContactFingers>{1, 1, -1, 1, 1, 1};
+  EXPECT_THROW(CalcHandContacts(s.model, HandJoints::Zero(), s.X_WH, s.slab, s.X_WO, f), InputError);
+}
+
+TEST(HandContactsTest, PartsWithAClearLineToTheObjectAreNotHandOnHand) {
+  // Kang §5.7.1: a part within tolerance whose line to the object passes through another digit is
+  // discarded. Thumb tip held 1.5 cm above the slab with the index's distal segment between them.
+  const HandModel model = HandModel::Make({});
+  HandJoints q = HandJoints::Zero();
+  const HandPose pose = model.CalcForwardKinematics(q);
+  const PosedSegment& index_distal = pose.segments[5];
+  // A slab whose top is 1 mm below the index distal segment; the hand palm-down.
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+  const double top = (index_distal.p_HA.z() - index_distal.radius) - 0.001;
+  const CollisionObject slab = CollisionObject::Make(MakeBox(0.4, 0.4, 0.01), "slab");
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.translation() = Eigen::Vector3d(0, 0, top - 0.01);
+  const HandContacts c = CalcHandContacts(model, q, X_WH, slab, X_WO);
+  EXPECT_TRUE(c.parts[1 + 5].touching);
+  // Every thumb part within tolerance has a clear line to the slab here (nothing under it).
+  for (int s = 0; s < 3; ++s) EXPECT_FALSE(c.parts[1 + s].on_hand) << s;
+}
+
+}  // namespace
+}  // namespace pbd
