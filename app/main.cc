@@ -13,9 +13,12 @@
 
 #include "app/workflow_commands.h"
 #include "core/error.h"
+#include "io/file_util.h"
+#include "io/grasp_hierarchy_json.h"
 #include "io/recording.h"
 #include "sessions/asset_generation.h"
 #include "sessions/example_recordings.h"
+#include "sessions/grasp_hierarchy_panel.h"
 #include "sessions/grasp_report.h"
 #include "render/renderer.h"
 #include "sessions/recording_info.h"
@@ -162,6 +165,9 @@ int Run(int argc, char** argv) {
       "Static grasp analysis from contact points (Kang §5.7.1): contact web, virtual fingers, grasp "
       "type, opposition spaces, printed as §5.8.3 does.");
   grasp_cmd->add_option("contacts", contacts, "Contact points (JSON, docs/grasp-recognition.md)")->required();
+  std::string hierarchy_out;
+  grasp_cmd->add_option("--hierarchy", hierarchy_out,
+                        "Also write the grasp abstraction hierarchy (Kang §5.8) as JSON (pbd-grasp-hierarchy)");
 
   AssetArgs assets;
   CLI::App* assets_cmd = app.add_subcommand(
@@ -228,7 +234,12 @@ int Run(int argc, char** argv) {
     return kExitOk;
   }
   if (grasp_cmd->parsed()) {
-    std::cout << pbd::FormatGraspReport(pbd::CalcGraspReport(contacts));
+    const pbd::GraspReport report = pbd::CalcGraspReport(contacts);
+    std::cout << pbd::FormatGraspReport(report) << "\n" << pbd::FormatGraspHierarchyText(report);
+    if (!hierarchy_out.empty()) {
+      pbd::WriteFileAtomic(hierarchy_out, pbd::WriteGraspHierarchyJson(pbd::MakeGraspHierarchy(report)));
+      std::cout << "wrote " << hierarchy_out << "\n";
+    }
     return kExitOk;
   }
   if (assets_cmd->parsed()) {

@@ -15,6 +15,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include "core/error.h"
+#include "core/geometry.h"
 
 namespace pbd {
 
@@ -76,60 +77,8 @@ int BuildTree(CollisionObject::Impl* impl, const std::vector<Eigen::Vector3d>& c
   return index;
 }
 
-// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection §5.1.5).
-Eigen::Vector3d ClosestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                  const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-  const double denom = 1.0 / (va + vb + vc);
-  return a + ab * (vb * denom) + ac * (vc * denom);
-}
-
 double BoxDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   return (lo - p).cwiseMax(p - hi).cwiseMax(0.0).squaredNorm();
-}
-
-// Closest points of segments p0–p1 and q0–q1 (Ericson §5.1.9): *s on the first, *t on the second.
-void ClosestSegmentSegment(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,
-                           const Eigen::Vector3d& q1, Eigen::Vector3d* cp, Eigen::Vector3d* cq) {
-  const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  double s = 0, t = 0;
-  if (a <= 1e-24 && e <= 1e-24) {
-  } else if (a <= 1e-24) {
-    t = std::clamp(f / e, 0.0, 1.0);
-  } else {
-    const double c = d1.dot(r);
-    if (e <= 1e-24) {
-      s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = d1.dot(d2), denom = a * e - b * b;
-      s = denom > 1e-24 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0) {
-        t = 0;
-        s = std::clamp(-c / a, 0.0, 1.0);
-      } else if (t > 1) {
-        t = 1;
-        s = std::clamp((b - c) / a, 0.0, 1.0);
-      }
-    }
-  }
-  *cp = p0 + s * d1;
-  *cq = q0 + t * d2;
 }
 
 // Closest points of segment a–b and triangle (v0, v1, v2): *cs on the segment, *ct on the triangle.
@@ -160,12 +109,12 @@ double ClosestSegmentTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b
       *ct = q;
     }
   };
-  consider(a, ClosestOnTriangle(a, v0, v1, v2));
-  consider(b, ClosestOnTriangle(b, v0, v1, v2));
+  consider(a, CalcClosestPointOnTriangle(a, v0, v1, v2));
+  consider(b, CalcClosestPointOnTriangle(b, v0, v1, v2));
   const Eigen::Vector3d* edges[3][2] = {{&v0, &v1}, {&v1, &v2}, {&v2, &v0}};
   for (const auto& e : edges) {
     Eigen::Vector3d p, q;
-    ClosestSegmentSegment(a, b, *e[0], *e[1], &p, &q);
+    CalcClosestPointsOfSegments(a, b, *e[0], *e[1], &p, &q);
     consider(p, q);
   }
   return best;
@@ -458,7 +407,7 @@ SurfaceDistance CollisionObject::CalcPointDistance(const Eigen::Vector3d& p_OP, 
   Eigen::Vector3d best_q = Eigen::Vector3d::Zero();
   if (hint_triangle >= 0 && hint_triangle < static_cast<int>(m.mesh.triangles.size())) {
     const Eigen::Vector3i& f = m.mesh.triangles[static_cast<size_t>(hint_triangle)];
-    best_q = ClosestOnTriangle(p_OP, m.mesh.vertices[f[0]], m.mesh.vertices[f[1]], m.mesh.vertices[f[2]]);
+    best_q = CalcClosestPointOnTriangle(p_OP, m.mesh.vertices[f[0]], m.mesh.vertices[f[1]], m.mesh.vertices[f[2]]);
     best = (best_q - p_OP).squaredNorm() * (1 + 1e-12) + 1e-300;
     best_t = hint_triangle;
   }
@@ -473,7 +422,7 @@ SurfaceDistance CollisionObject::CalcPointDistance(const Eigen::Vector3d& p_OP, 
       for (int k = n.first; k < n.first + n.count; ++k) {
         const int t = m.order[static_cast<size_t>(k)];
         const Eigen::Vector3i& f = m.mesh.triangles[static_cast<size_t>(t)];
-        const Eigen::Vector3d q = ClosestOnTriangle(p_OP, m.mesh.vertices[f[0]], m.mesh.vertices[f[1]], m.mesh.vertices[f[2]]);
+        const Eigen::Vector3d q = CalcClosestPointOnTriangle(p_OP, m.mesh.vertices[f[0]], m.mesh.vertices[f[1]], m.mesh.vertices[f[2]]);
         const double d2 = (q - p_OP).squaredNorm();
         if (d2 < best) {
           best = d2;

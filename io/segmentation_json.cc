@@ -33,6 +33,7 @@ ordered_json SegmentationToJson(const Segmentation& s) {
     o["relative_margin"] = Number(b.relative_margin);
     o["alternative_frame"] = b.alternative_frame < 0 ? ordered_json(nullptr) : ordered_json(b.alternative_frame);
     o["low_confidence"] = b.low_confidence;
+    o["stiller_candidate"] = b.stiller_candidate < 0 ? ordered_json(nullptr) : ordered_json(b.stiller_candidate);
     bps.push_back(o);
   }
   j["breakpoints"] = bps;

@@ -118,6 +118,7 @@ ordered_json BreakpointToJson(const Breakpoint& b) {
   o["relative_margin"] = Number(b.relative_margin);
   o["alternative_frame"] = b.alternative_frame < 0 ? ordered_json(nullptr) : ordered_json(b.alternative_frame);
   o["low_confidence"] = b.low_confidence;
+  o["stiller_candidate"] = b.stiller_candidate < 0 ? ordered_json(nullptr) : ordered_json(b.stiller_candidate);
   return o;
 }
 
@@ -387,7 +388,7 @@ class Reader {
   }
   Breakpoint ReadBreakpoint(const json& v, const std::string& path) const {
     Keys(v, path, {"frame", "t", "kind", "subtask", "delta_objective", "relative_margin", "alternative_frame",
-                   "low_confidence"});
+                   "low_confidence", "stiller_candidate"});
     Breakpoint b;
     b.frame = Int(v, path, "frame");
     b.t = Num(v, path, "t");
@@ -405,6 +406,8 @@ class Reader {
     const json& alt = Field(v, path, "alternative_frame");
     b.alternative_frame = alt.is_null() ? -1 : Int(alt, JoinJsonPath(path, "alternative_frame"));
     b.low_confidence = Bool(v, path, "low_confidence");
+    const json& still = Field(v, path, "stiller_candidate");
+    b.stiller_candidate = still.is_null() ? -1 : Int(still, JoinJsonPath(path, "stiller_candidate"));
     return b;
   }
   VirtualFingerConfiguration ReadConfiguration(const json& v, const std::string& path) const {

@@ -17,6 +17,7 @@
 #include "render/image.h"
 #include "render/panels.h"
 #include "sessions/contact_web_scene.h"
+#include "sessions/grasp_hierarchy_panel.h"
 #include "sessions/grasp_report.h"
 #include "sessions/review_panels.h"
 #include "sessions/scene_builder.h"
@@ -48,9 +49,9 @@ SegmentationResult MakeDisplayedSegmentation(const MotionProfiles& profiles, con
   return out;
 }
 
-// The recognition printout of a stored grasp: its contact web, virtual fingers and classification
-// re-derived from the stored contacts (deterministic), printed as `pbd grasp` prints.
-std::string MakePrintout(const GraspRecognition& g, const std::string& name) {
+// The report of a stored grasp: its contact web and virtual fingers re-derived from the stored
+// contacts (deterministic), with the stored classification and oppositions.
+GraspReport MakeStoredGraspReport(const GraspRecognition& g, const std::string& name) {
   GraspReport report;
   report.path = name;
   report.name = name;
@@ -59,7 +60,7 @@ std::string MakePrintout(const GraspRecognition& g, const std::string& name) {
   report.classification = g.classification;
   report.thumb_abduction = g.classification.thumb_abduction;
   report.oppositions = g.oppositions;
-  return FormatGraspReport(report);
+  return report;
 }
 
 // Renders with the requested renderer; the Embree fallback when EGL cannot start.
@@ -121,6 +122,28 @@ Eigen::Isometry3d AdjustedHandPose(const Eigen::Isometry3d& X_WH, const GraspRec
   out.linear() = R.linear() * X_WH.linear();
   out.translation() = p;
   return out;
+}
+
+render::Scene MakeContactWebScene(const Demonstration& demo, const SubtaskResult& subtask,
+                                  const std::vector<LoadedObject>& objects) {
+  render::Scene web;
+  if (!subtask.grasp) return web;
+  const GraspRecognition& g = *subtask.grasp;
+  Demonstration adjusted = demo;
+  adjusted.frames[g.frame].X_WH = AdjustedHandPose(demo.frames[g.frame].X_WH, g);
+  // The object, the contact web and the hand as a thin skeleton, so the contacts are not hidden.
+  const render::Scene at_k = MakeHandObjectScene(adjusted, g.frame, objects);
+  for (const render::SceneMesh& m : at_k.meshes) {
+    if (m.name == subtask.object.id) web.meshes.push_back(m);
+  }
+  for (render::SceneMesh& m : web.meshes) {
+    m.color = {0.80f, 0.84f, 0.90f, 1.0f};
+    m.texture.reset();
+    m.uvs.clear();
+  }
+  for (const render::SceneCapsule& c : at_k.capsules) web.lines.push_back({c.p_WA, c.p_WB, 3.0f, {0.78f, 0.55f, 0.42f, 1.0f}});
+  AddContactWeb(g, {}, &web);
+  return web;
 }
 
 Demonstration MakeDemonstrationWithObjectMotion(const Demonstration& demo, const SessionResults& results) {
@@ -220,6 +243,9 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
                        std::to_string(b.subtask) + " at frame " + std::to_string(b.frame) +
                        " is low-confidence (E worsens by " + Fixed(100 * b.relative_margin, 1) + " % at its best alternative";
     text += b.alternative_frame >= 0 ? ", frame " + std::to_string(b.alternative_frame) + ")" : ")";
+    if (b.stiller_candidate >= 0) {
+      text += "; the hand is stiller at frame " + std::to_string(b.stiller_candidate) + ", in a neighbouring phase";
+    }
     page.flags.push_back({ReviewFlagLevel::kAlert, text, "subtask-" + std::to_string(b.subtask)});
   }
   for (const std::string& w : r.segmentation_warnings) page.flags.push_back({ReviewFlagLevel::kWarning, w, "profiles"});
@@ -324,6 +350,7 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
   const std::vector<LoadedObject>& objects = inputs.objects;
   for (const SubtaskResult& s : r.subtasks) {
     ReviewSubtaskSection sec;
+    std::string hierarchy_image;
     sec.subtask = s.subtask;
     const std::string tag = "subtask" + std::to_string(s.subtask);
     sec.heading = "Subtask " + std::to_string(s.subtask) + " — " + GraspLabelName(s.label) +
@@ -368,7 +395,16 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
                              "Recognised as " + GraspLabelName(g.classification.label) + "; the operator's label is in force.",
                              ""});
       }
-      sec.printout = MakePrintout(g, page.title + " subtask " + std::to_string(s.subtask));
+      const GraspReport report = MakeStoredGraspReport(g, page.title + " subtask " + std::to_string(s.subtask));
+      sec.printout = FormatGraspReport(report) + "\n" + FormatGraspHierarchyText(report);
+      if (panels != nullptr) {
+        render::PanelOptions ho;
+        ho.width = 1300;
+        ho.height = 540;
+        ho.scale = ps;
+        save(panels->RenderTree(MakeGraspHierarchyTreeData(MakeGraspHierarchy(report)), ho), tag + "_hierarchy.png");
+        hierarchy_image = tag + "_hierarchy.png";
+      }
     }
     for (const RepetitiveMotionSummary& m : s.repetitive_motion) {
       sec.facts.push_back({"Repetitive motion", "frames " + std::to_string(m.first_frame) + "–" +
@@ -391,17 +427,7 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
                           "Frame " + std::to_string(shown_frame) + ": the grasp as recognised (g = " +
                               std::to_string(s.grasp_frame) + ").", 480});
     if (s.grasp) {
-      // The object, the contact web and the hand as a thin skeleton, so the contacts are not hidden.
-      const render::Scene at_k = MakeHandObjectScene(adjusted, s.grasp->frame, objects);
-      render::Scene web;
-      for (const render::SceneMesh& m : at_k.meshes) {
-        if (m.name == s.object.id) web.meshes.push_back(m);
-      }
-      for (render::SceneMesh& m : web.meshes) m.color = {0.80f, 0.84f, 0.90f, 1.0f};
-      for (const render::SceneCapsule& c : at_k.capsules) {
-        web.lines.push_back({c.p_WA, c.p_WB, 3.0f, {0.78f, 0.55f, 0.42f, 1.0f}});
-      }
-      AddContactWeb(*s.grasp, {}, &web);
+      const render::Scene web = MakeContactWebScene(demo, s, objects);
       save(drawer.Draw(web, FrameOn(web, render::CameraPreset::kIso, aspect, 1.02), 640, 480), tag + "_contact_web.png");
       sec.images.push_back({tag + "_contact_web.png", "contact web",
                             "Contact web at frame " + std::to_string(s.grasp->frame) +
@@ -419,6 +445,10 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
       const std::string file = tag + "_frame" + std::to_string(frame) + ".png";
       save(drawer.Draw(ks, FrameOn(ks, render::CameraPreset::kIso, aspect, 1.05), 320, 240), file);
       sec.images.push_back({file, what, "Frame " + std::to_string(frame) + ": " + what + ".", 320});
+    }
+    if (!hierarchy_image.empty()) {
+      sec.images.push_back({hierarchy_image, "grasp abstraction hierarchy",
+                            "The grasp abstraction hierarchy (Kang §5.8, Fig. 40); the recognised branch highlighted.", 1000});
     }
     page.subtasks.push_back(std::move(sec));
   }

@@ -34,6 +34,13 @@ struct ReviewResult {
 ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const std::filesystem::path& out_dir,
                                const ReviewOptions& options);
 
+/// The contact-web view of one subtask (Kang §5.4.1): the grasped object (untextured, light), the
+/// contact web of its recognition (sessions/contact_web_scene.h) and the hand — at the recognition
+/// frame, in its adjusted pose — as its bone axes, so the contacts are not hidden. Empty without a
+/// recognised grasp. `demo` should carry the object motion (MakeDemonstrationWithObjectMotion).
+render::Scene MakeContactWebScene(const Demonstration& demo, const SubtaskResult& subtask,
+                                  const std::vector<LoadedObject>& objects);
+
 /// The demonstration with every object's pose filled in at every frame from the results: tracked
 /// poses kept; otherwise the pose before the task, carried with the hand from each grasp to its
 /// ungrasp (Kang §6.3.2) and left at the release pose after it.

@@ -36,7 +36,7 @@ Result Pbd(const std::filesystem::path& dir, const std::string& args) {
 TEST(WorkflowCliTest, OverrideFlagsDiffAndSnapshot) {
   const auto dir = testing::MakeTempDir("workflow_cli_override");
   ASSERT_EQ(Pbd(dir, "synth task.json -n 2 --seed 7").code, 0);
-  const Result a = Pbd(dir, "analyze task.json -o task.session.json");
+  const Result a = Pbd(dir, "analyze task.json -o task.session.json --no-adjust");
   ASSERT_EQ(a.code, 0) << a.err;
   EXPECT_THAT(a.out, HasSubstr("2 subtasks"));
   ASSERT_EQ(Pbd(dir, "snapshot task.session.json --goldens goldens --update").code, 0);

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/units.h"
 #include "io/content_hash.h"
 #include "io/session_json.h"
 #include "sessions/review.h"
@@ -33,16 +34,41 @@ std::filesystem::path MakeRecording(const std::filesystem::path& dir, std::uint3
 
 std::string Bytes(const std::filesystem::path& p) { return testing::ReadFile(p); }
 
+// The workflow tests run without the §6.3.1 hand-pose adjustment (its distance grid is the slow
+// part of an analysis under the sanitizers; core/hand_pose_adjustment_test covers it, and
+// AnalyzeWithTheAdjustment below runs the pipeline with it).
+AnalyzeOptions FastAnalysis() {
+  AnalyzeOptions o;
+  o.params.adjust_hand_pose = false;
+  return o;
+}
+
 class WorkflowTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = testing::MakeTempDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
     recording_ = MakeRecording(dir_);
     session_ = dir_ / "task.session.json";
-    AnalyzeRecording(recording_, session_, {});
+    AnalyzeRecording(recording_, session_, FastAnalysis());
   }
   std::filesystem::path dir_, recording_, session_;
 };
+
+TEST(WorkflowAdjustmentTest, AnalyzeWithTheAdjustment) {
+  const auto dir = testing::MakeTempDir("WorkflowAnalyzeWithTheAdjustment");
+  const std::filesystem::path session = dir / "task.session.json";
+  AnalyzeRecording(MakeRecording(dir), session, {});
+  const Session s = LoadSession(session).session;
+  EXPECT_TRUE(s.provenance.params.adjust_hand_pose);
+  ASSERT_EQ(s.results.subtasks.size(), 3u);
+  for (const SubtaskResult& r : s.results.subtasks) {
+    ASSERT_TRUE(r.grasp.has_value()) << "subtask " << r.subtask;
+    // An accepted adjustment brings the hand nearer the object or stays within 15° (docs/sessions.md).
+    EXPECT_TRUE(r.grasp->adjustment_after <= r.grasp->adjustment_before + 1e-12 ||
+                r.grasp->adjustment_angle <= DegToRad(15.0) + 1e-12)
+        << "subtask " << r.subtask;
+  }
+}
 
 TEST_F(WorkflowTest, AnalyzeWritesAFreshSessionWithEverySubtaskRecognised) {
   const StoredSession s = LoadSession(session_);
@@ -62,7 +88,7 @@ TEST_F(WorkflowTest, AnalyzeWritesAFreshSessionWithEverySubtaskRecognised) {
   EXPECT_EQ(s.session.results.subtasks[0].object.id.substr(0, 9), "cylinder_");
   // The file is the deterministic writer's output (a second analysis gives the same bytes).
   const std::filesystem::path again = dir_ / "again.session.json";
-  AnalyzeRecording(recording_, again, {});
+  AnalyzeRecording(recording_, again, FastAnalysis());
   Session a = LoadSession(session_).session, b = LoadSession(again).session;
   a.provenance.created_at = b.provenance.created_at;
   EXPECT_EQ(WriteSessionJson(a), WriteSessionJson(b));
@@ -70,7 +96,7 @@ TEST_F(WorkflowTest, AnalyzeWritesAFreshSessionWithEverySubtaskRecognised) {
 
 TEST_F(WorkflowTest, AnalyzeRefusesToOverwriteASession) {
   try {
-    AnalyzeRecording(recording_, session_, {});
+    AnalyzeRecording(recording_, session_, FastAnalysis());
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("a session already exists"));
@@ -251,7 +277,7 @@ TEST_F(WorkflowTest, SessionRecordingOutsideItsFolderIsRefused) {
   }
   // A recording elsewhere cannot be analysed into a session in another folder.
   const std::filesystem::path other = testing::MakeTempDir("WorkflowOtherFolder");
-  EXPECT_THROW(AnalyzeRecording(recording_, other / "s.session.json", {}), InputError);
+  EXPECT_THROW(AnalyzeRecording(recording_, other / "s.session.json", FastAnalysis()), InputError);
 }
 
 TEST_F(WorkflowTest, HostileStringsAreEscapedInTheReport) {
@@ -263,7 +289,7 @@ TEST_F(WorkflowTest, HostileStringsAreEscapedInTheReport) {
   const std::filesystem::path rec = dir_ / "hostile.json";
   testing::WriteFile(rec, text);
   const std::filesystem::path session = dir_ / "hostile.session.json";
-  AnalyzeRecording(rec, session, {});
+  AnalyzeRecording(rec, session, FastAnalysis());
   const ReviewResult r = WriteReviewReport(session, dir_ / "hostile_report", {});
   const std::string html = Bytes(r.index);
   EXPECT_THAT(html, Not(HasSubstr(tag)));
