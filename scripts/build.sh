@@ -25,4 +25,8 @@ case "$kind" in
     fi ;;
   *) echo "build.sh: unknown build '$kind' (release|asan)" >&2; exit 2 ;;
 esac
-cmake --build "$dir" -j "$jobs" "$@"
+if [ $# -gt 0 ]; then
+  cmake --build "$dir" -j "$jobs" --target "$@"
+else
+  cmake --build "$dir" -j "$jobs"
+fi
