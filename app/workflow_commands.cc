@@ -32,6 +32,7 @@ struct WorkflowCommands {
   CLI::App* review = nullptr;
   std::string review_session, review_out, review_renderer = "egl";
   int review_scale = 1;
+  bool review_no_video = false;
 
   CLI::App* override_cmd = nullptr;
   std::string override_session, override_from, override_breakpoints;
@@ -236,6 +237,7 @@ std::shared_ptr<WorkflowCommands> AddWorkflowCommands(CLI::App* app) {
   c->review->add_option("--scale", c->review_scale, "Image scale for high-DPI screens (1 or 2)")
       ->capture_default_str()
       ->check(CLI::Range(1, 3));
+  c->review->add_flag("--no-video", c->review_no_video, "Skip the replay video (replay.webm)");
 
   c->override_cmd = app->add_subcommand(
       "override", "Change breakpoints, grasp labels or grasped objects of a session, re-run what they affect.");
@@ -322,8 +324,10 @@ int RunWorkflowCommand(const WorkflowCommands& c) {
     ReviewOptions options;
     options.renderer = render::ParseRendererKind(c.review_renderer);
     options.scale = c.review_scale;
+    options.video = !c.review_no_video;
     const ReviewResult r = WriteReviewReport(c.review_session, c.review_out, options);
-    std::cout << "wrote " << r.index.string() << " (" << r.images.size() << " images)\n";
+    std::cout << "wrote " << r.index.string() << " (" << r.images.size() << " images"
+              << (r.video_frames > 0 ? ", a " + std::to_string(r.video_frames) + "-frame replay" : std::string()) << ")\n";
     return 0;
   }
   if (c.override_cmd->parsed()) {

@@ -205,6 +205,11 @@ std::string WriteReviewHtml(const ReviewPage& page) {
   }
   s << "</section>\n";
 
+  if (!page.video.empty()) {
+    s << "<section id=\"replay\"><h2>Replay</h2>\n<figure><video id=\"replay-video\" controls loop muted preload=\"metadata\" "
+         "width=\"640\" src=\""
+      << HtmlEscape(page.video) << "\"></video><figcaption>" << HtmlEscape(page.video_caption) << "</figcaption></figure>\n</section>\n";
+  }
   s << "<section id=\"profiles\"><h2>Motion profiles and segmentation</h2>\n";
   Images(s, page.overview);
   if (!page.table_header.empty()) {

@@ -62,6 +62,8 @@ struct ReviewPage {
   ReviewFlagLevel status_level = ReviewFlagLevel::kInfo;
   std::vector<ReviewFlag> flags;   ///< where to look first, most important first
   std::vector<ReviewImage> overview;  ///< profiles, table, diagram, review screen
+  std::string video;               ///< the demonstration's replay, relative to index.html (empty: none)
+  std::string video_caption;
   std::vector<std::string> table_header;              ///< the Tables 1–2 classification
   std::vector<std::vector<std::string>> table_rows;
   std::vector<ReviewSubtaskSection> subtasks;

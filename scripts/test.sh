@@ -8,6 +8,10 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/setup.sh" --test
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# Mesa's llvmpipe renders on the calling thread (its images are byte-identical for any thread count,
+# docs/building.md): fewer threads for LeakSanitizer's exit-time stop-the-world, whose tracer in
+# clang 14's runtime crashes intermittently ("Tracer caught signal 11") in processes with many.
+export LP_NUM_THREADS=${LP_NUM_THREADS:-0}
 jobs=$(nproc)
 if [ "${1:-}" = "--sanitize" ]; then
   "$root/scripts/build.sh" asan

@@ -16,6 +16,7 @@
 #include "render/camera.h"
 #include "render/image.h"
 #include "render/panels.h"
+#include "render/video.h"
 #include "sessions/contact_web_scene.h"
 #include "sessions/grasp_hierarchy_panel.h"
 #include "sessions/grasp_report.h"
@@ -344,6 +345,34 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
                                  FormatFrameSet(st.manipulation), std::to_string(st.ungrasp)});
     }
     page.table_rows.push_back({"D", FormatFrameSet(shown.best.depart), "", "", ""});
+  }
+
+  // The replay: real time at video_fps, nearest recorded frame, one camera framing the task.
+  if (options.video && n >= 2) {
+    Eigen::AlignedBox3d bounds;
+    for (int f : {0, n / 4, n / 2, (3 * n) / 4, n - 1}) bounds.extend(render::CalcSceneBounds(MakeHandObjectScene(demo, f, inputs.objects)));
+    const int vw = 640 * ps, vh = 360 * ps;
+    const render::Camera camera = render::MakeFramingCamera(bounds, render::CameraPreset::kIso, 640.0 / 360.0, 1.0);
+    const std::filesystem::path video = out_dir / "replay.webm";
+    auto writer = render::VideoWriter::Make(video, options.video_fps, vw, vh);
+    const double t0 = demo.frames.front().t, t1 = demo.frames.back().t;
+    const int count = static_cast<int>(std::floor((t1 - t0) * options.video_fps)) + 1;
+    int last = -1;
+    render::Image image;
+    for (int i = 0; i < count; ++i) {
+      const int f = FindNearestFrame(demo, t0 + i / options.video_fps);
+      if (f != last) {
+        image = drawer.Draw(MakeHandObjectScene(demo, f, inputs.objects), camera, 640, 360);
+        last = f;
+      }
+      writer->Write(image);
+    }
+    result.video_frames = writer->Close();
+    result.video = video;
+    page.video = "replay.webm";
+    page.video_caption = "The demonstration in real time (" + Fixed(t1 - t0, 1) + " s, " + std::to_string(n) +
+                         " recorded frames shown at " + Fixed(options.video_fps, 0) +
+                         " fps): the hand model and the objects as the analysis has them move.";
   }
 
   // Per subtask.

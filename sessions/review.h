@@ -19,11 +19,17 @@ namespace pbd {
 struct ReviewOptions {
   render::RendererKind renderer = render::RendererKind::kEgl;
   int scale = 1;  ///< image scale for high-DPI screens (1..3)
+  /// Also write replay.webm: the demonstration (hand and objects, with the analysed object motion)
+  /// at `video_fps`, in real time, from one fixed camera framing the whole task.
+  bool video = true;
+  double video_fps = 15;
 };
 
 struct ReviewResult {
   std::filesystem::path index;                 ///< <out>/index.html
   std::vector<std::filesystem::path> images;   ///< every image written
+  std::filesystem::path video;                 ///< replay.webm, when written
+  int video_frames = 0;
   bool stale = false;                          ///< the session's results do not match its inputs
 };
 

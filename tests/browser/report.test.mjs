@@ -28,8 +28,14 @@ function check(ok, what) {
     failures++;
   }
 }
+// Under the sanitizer build, leak checking stays with the gtest suites: this test is about the page,
+// and LeakSanitizer's exit-time tracer in clang 14 crashes intermittently in GL processes.
+const asanOptions = [process.env.ASAN_OPTIONS, 'detect_leaks=0'].filter(Boolean).join(':');
 function run(...args) {
-  return execFileSync(pbd, args, { cwd: scratch, encoding: 'utf8', env: { ...process.env, SOURCE_DATE_EPOCH: '1765530000' } });
+  return execFileSync(pbd, args, {
+    cwd: scratch, encoding: 'utf8',
+    env: { ...process.env, SOURCE_DATE_EPOCH: '1765530000', ASAN_OPTIONS: asanOptions },
+  });
 }
 
 fs.rmSync(scratch, { recursive: true, force: true });
@@ -89,6 +95,18 @@ check(images.length >= 3 + 3 * 5, `report has ${images.length} images (profiles,
 for (const im of images) check(im.w > 0, `image ${im.src} loaded`);
 check(consoleErrors.length === 0, `no console errors${consoleErrors.length ? ': ' + consoleErrors.join(' | ') : ''}`);
 check(external.length === 0, `no network requests${external.length ? ': ' + external.join(', ') : ''}`);
+// The replay video plays in the browser (VP8 WebM): metadata loads with the right size and a
+// duration of the recording's length.
+const video = await page.evaluate(async () => {
+  const v = document.getElementById('replay-video');
+  if (!v) return null;
+  if (v.readyState < 1) await new Promise((ok) => { v.addEventListener('loadedmetadata', ok, { once: true }); v.addEventListener('error', ok, { once: true }); v.load(); });
+  return { w: v.videoWidth, h: v.videoHeight, d: v.duration, error: v.error ? v.error.code : 0 };
+});
+check(video !== null && video.error === 0 && video.w === 640 && video.h === 360,
+      `replay video plays: ${JSON.stringify(video)}`);
+const recordedSeconds = session0.recording.duration_s;
+check(video !== null && Math.abs(video.d - recordedSeconds) < 0.5, `replay lasts the recording's ${recordedSeconds.toFixed(1)} s`);
 const status = await page.textContent('#status');
 check(status.includes('awaiting review'), `status says awaiting review (${status})`);
 
