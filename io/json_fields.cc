@@ -125,4 +125,23 @@ void CheckJsonFormatVersion(const json& root, const std::string& source, const s
   if (v != version) ThrowJsonFieldError(source, "version", std::to_string(version), v);
 }
 
+nlohmann::ordered_json WriteJsonNumberOrNull(double value) {
+  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json WriteBreakpointJson(const Breakpoint& b) {
+  using nlohmann::ordered_json;
+  ordered_json o;
+  o["frame"] = b.frame;
+  o["t"] = b.t;
+  o["kind"] = PhaseName(b.kind);
+  o["subtask"] = b.subtask;
+  o["delta_objective"] = WriteJsonNumberOrNull(b.delta_objective);
+  o["relative_margin"] = WriteJsonNumberOrNull(b.relative_margin);
+  o["alternative_frame"] = b.alternative_frame < 0 ? ordered_json(nullptr) : ordered_json(b.alternative_frame);
+  o["low_confidence"] = b.low_confidence;
+  o["stiller_candidate"] = b.stiller_candidate < 0 ? ordered_json(nullptr) : ordered_json(b.stiller_candidate);
+  return o;
+}
+
 }  // namespace pbd

@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/hand_model.h"
+#include "core/segmentation.h"
 
 namespace pbd {
 
@@ -94,5 +95,13 @@ Handedness ReadJsonHandedness(const nlohmann::json& value, const std::string& so
 /// and expected "\"<format>\"" (field 'version', expected "<version>").
 void CheckJsonFormatVersion(const nlohmann::json& root, const std::string& source, const std::string& format,
                             int version);
+
+/// A finite number, or null for NaN/inf (how the segmentation and session files write E and margins).
+nlohmann::ordered_json WriteJsonNumberOrNull(double value);
+
+/// One breakpoint as the segmentation and session files write it: frame, t, kind, subtask,
+/// delta_objective, relative_margin, alternative_frame (null when none), low_confidence,
+/// stiller_candidate (null when none).
+nlohmann::ordered_json WriteBreakpointJson(const Breakpoint& b);
 
 }  // namespace pbd

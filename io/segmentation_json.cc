@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/file_util.h"
+#include "io/json_fields.h"
 
 namespace pbd {
 namespace {
@@ -23,19 +24,7 @@ ordered_json SegmentationToJson(const Segmentation& s) {
   j["num_subtasks"] = s.num_subtasks;
   j["objective"] = Number(s.objective);
   ordered_json bps = ordered_json::array();
-  for (const Breakpoint& b : s.breakpoints) {
-    ordered_json o;
-    o["frame"] = b.frame;
-    o["t"] = b.t;
-    o["kind"] = PhaseName(b.kind);
-    o["subtask"] = b.subtask;
-    o["delta_objective"] = Number(b.delta_objective);
-    o["relative_margin"] = Number(b.relative_margin);
-    o["alternative_frame"] = b.alternative_frame < 0 ? ordered_json(nullptr) : ordered_json(b.alternative_frame);
-    o["low_confidence"] = b.low_confidence;
-    o["stiller_candidate"] = b.stiller_candidate < 0 ? ordered_json(nullptr) : ordered_json(b.stiller_candidate);
-    bps.push_back(o);
-  }
+  for (const Breakpoint& b : s.breakpoints) bps.push_back(WriteBreakpointJson(b));
   j["breakpoints"] = bps;
   ordered_json rows = ordered_json::array();
   for (size_t i = 0; i < s.subtasks.size(); ++i) {

@@ -108,20 +108,6 @@ ordered_json OverridesToJson(const SessionOverrides& o) {
   return j;
 }
 
-ordered_json BreakpointToJson(const Breakpoint& b) {
-  ordered_json o;
-  o["frame"] = b.frame;
-  o["t"] = b.t;
-  o["kind"] = PhaseName(b.kind);
-  o["subtask"] = b.subtask;
-  o["delta_objective"] = Number(b.delta_objective);
-  o["relative_margin"] = Number(b.relative_margin);
-  o["alternative_frame"] = b.alternative_frame < 0 ? ordered_json(nullptr) : ordered_json(b.alternative_frame);
-  o["low_confidence"] = b.low_confidence;
-  o["stiller_candidate"] = b.stiller_candidate < 0 ? ordered_json(nullptr) : ordered_json(b.stiller_candidate);
-  return o;
-}
-
 ordered_json ConfigurationToJson(const VirtualFingerConfiguration& c) {
   ordered_json j;
   j["notation"] = c.notation;
@@ -218,7 +204,7 @@ ordered_json ResultsToJson(const SessionResults& r) {
   seg["objective"] = Number(r.objective);
   seg["candidates"] = Ints(r.candidates);
   ordered_json bps = ordered_json::array();
-  for (const Breakpoint& b : r.breakpoints) bps.push_back(BreakpointToJson(b));
+  for (const Breakpoint& b : r.breakpoints) bps.push_back(WriteBreakpointJson(b));
   seg["breakpoints"] = bps;
   seg["runner_up"] = r.runner_up ? Ints(*r.runner_up) : ordered_json(nullptr);
   seg["warnings"] = Strings(r.segmentation_warnings);
