@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "app/translator_commands.h"
 #include "app/workflow_commands.h"
 #include "core/error.h"
 #include "io/file_util.h"
@@ -178,6 +179,7 @@ int Run(int argc, char** argv) {
       ->required();
 
   const auto workflow = pbd::app::AddWorkflowCommands(&app);
+  const auto translator = pbd::app::AddTranslatorCommands(&app);
 
   try {
     app.parse(argc, argv);
@@ -186,6 +188,7 @@ int Run(int argc, char** argv) {
   }
 
   if (const int code = pbd::app::RunWorkflowCommand(*workflow); code >= 0) return code;
+  if (const int code = pbd::app::RunTranslatorCommand(*translator); code >= 0) return code;
   if (info_cmd->parsed()) {
     const pbd::RecordingLoadOptions options = info.load.ToLoadOptions();
     const pbd::RecordingInfo result = pbd::CalcRecordingInfo(info.recording, options);

@@ -1,5 +1,7 @@
 #include "app/workflow_commands.h"
 
+#include "app/translator_commands.h"
+
 #include <algorithm>
 #include <iostream>
 #include <optional>
@@ -47,7 +49,7 @@ struct WorkflowCommands {
   int decide_subtask = 0;
 
   CLI::App* emit = nullptr;
-  std::string emit_session, emit_out;
+  std::string emit_session, emit_out, emit_arm = "puma560", emit_hand, emit_arm_base, emit_mount;
 
   CLI::App* diff = nullptr;
   std::string diff_a, diff_b;
@@ -269,6 +271,12 @@ std::shared_ptr<WorkflowCommands> AddWorkflowCommands(CLI::App* app) {
       "emit", "Write the robot commands of an accepted, fresh session (refused otherwise, with the reasons).");
   c->emit->add_option("session", c->emit_session, "Session file")->required();
   c->emit->add_option("-o,--out", c->emit_out, "Commands file to write (commands.json)")->required();
+  c->emit->add_option("--hand", c->emit_hand,
+                      "Map onto this robot hand (robot file or bundled name) and add the robot plan; the "
+                      "trajectory also goes to <out>.csv");
+  c->emit->add_option("--arm", c->emit_arm, "Arm for --hand (robot file or bundled name)")->capture_default_str();
+  c->emit->add_option("--arm-base", c->emit_arm_base, "Arm base position x,y,z in W (m); default: automatic");
+  c->emit->add_option("--mount", c->emit_mount, "Hand mount: wrist, back or thumb-side (default: the first that serves)");
 
   c->diff = app->add_subcommand(
       "diff", "What changed between two versions of a session (default: the previous version, <session>.bak).");
@@ -344,7 +352,9 @@ int RunWorkflowCommand(const WorkflowCommands& c) {
     return 0;
   }
   if (c.emit->parsed()) {
-    EmitCommands(c.emit_session, c.emit_out);
+    std::optional<RobotSystemOptions> robot;
+    if (!c.emit_hand.empty()) robot = MakeRobotSystemOptions(c.emit_arm, c.emit_hand, c.emit_arm_base, c.emit_mount);
+    EmitCommands(c.emit_session, c.emit_out, robot);
     std::cout << "wrote " << c.emit_out << "\n";
     return 0;
   }

@@ -1,18 +1,127 @@
 #include "io/commands_json.h"
 
+#include <cstdio>
+
 #include <nlohmann/json.hpp>
+
+#include "io/json_fields.h"
 
 namespace pbd {
 namespace {
 
 using nlohmann::ordered_json;
 
-ordered_json Pose(const Eigen::Isometry3d& X) {
-  Eigen::Quaterniond q(X.rotation());
-  q.normalize();
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
-  const Eigen::Vector3d p = X.translation();
-  return {{"position", {p.x(), p.y(), p.z()}}, {"quaternion", {q.w(), q.x(), q.y(), q.z()}}};
+ordered_json Pose(const Eigen::Isometry3d& X) { return WriteJsonPose(X); }
+
+ordered_json Values(const Eigen::VectorXd& v) {
+  ordered_json a = ordered_json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+ordered_json JointNames(const std::vector<std::string>& names) {
+  ordered_json a = ordered_json::array();
+  for (const std::string& n : names) a.push_back(n);
+  return a;
+}
+
+ordered_json GraspJson(const MappedGrasp& g) {
+  ordered_json o;
+  o["kind"] = RobotGraspKindName(g.kind);
+  o["hand_pose"] = Pose(g.X_WB);
+  o["hand_positions"] = Values(g.q);
+  ordered_json vfs = ordered_json::array();
+  for (const VirtualFingerAssignment& a : g.functional.assignments) {
+    ordered_json v;
+    v["human_fingers"] = a.human_fingers;
+    v["cohesive_index"] = a.cohesive_index;
+    v["palm"] = a.palm;
+    v["robot_fingers"] = a.robot_fingers;
+    vfs.push_back(v);
+  }
+  o["virtual_fingers"] = vfs;
+  ordered_json contacts = ordered_json::array();
+  for (const RobotContact& c : g.contacts) {
+    contacts.push_back({{"finger", c.finger}, {"link", c.link}, {"point", WriteJsonVector3(c.p_WC)},
+                        {"normal", WriteJsonVector3(c.n_W)}, {"gap", c.gap}});
+  }
+  o["contacts"] = contacts;
+  o["quality"] = {{"manipulability", g.quality.manipulability},
+                  {"compatibility", g.quality.compatibility},
+                  {"epsilon", g.quality.epsilon},
+                  {"force_closure", g.quality.force_closure}};
+  o["max_penetration"] = g.max_penetration;
+  return o;
+}
+
+// The robot block: the plan with its grasps; `approval` null for a plan not (yet) accepted.
+ordered_json RobotJson(const std::string& arm, const std::string& hand, const PlanApproval* approval,
+                       const RobotPlan& plan, const std::vector<MappedGrasp>& grasps) {
+  ordered_json o;
+  o["arm"] = arm;
+  o["hand"] = hand;
+  o["accepted"] = approval != nullptr ? ordered_json{{"by", approval->by},
+                                                     {"at", approval->at},
+                                                     {"results_digest", approval->results_digest}}
+                                      : ordered_json(nullptr);
+  o["feasible"] = plan.feasible;
+  o["reason"] = plan.reason;
+  o["duration_s"] = plan.duration;
+  o["arm_joints"] = JointNames(plan.arm_joint_names);
+  o["hand_joints"] = JointNames(plan.hand_joint_names);
+  ordered_json subtasks = ordered_json::array();
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    ordered_json st;
+    st["subtask"] = i < plan.subtasks.size() ? plan.subtasks[i].subtask : static_cast<int>(i) + 1;
+    if (i < plan.subtasks.size()) {
+      const SubtaskPlanSummary& s = plan.subtasks[i];
+      st["feasible"] = s.feasible;
+      st["reason"] = s.reason;
+      st["min_clearance"] = s.min_clearance;
+      st["max_repulsion"] = s.max_repulsion;
+      st["checked_states"] = s.checked_states;
+    } else {
+      st["feasible"] = false;
+      st["reason"] = "not planned";
+      st["min_clearance"] = nullptr;
+      st["max_repulsion"] = nullptr;
+      st["checked_states"] = 0;
+    }
+    st["grasp"] = GraspJson(grasps[i]);
+    subtasks.push_back(st);
+  }
+  o["subtasks"] = subtasks;
+  ordered_json points = ordered_json::array();
+  for (const TrajectoryPoint& p : plan.points) {
+    ordered_json pt;
+    pt["t"] = p.t;
+    pt["subtask"] = p.subtask;
+    pt["phase"] = p.phase;
+    pt["frame"] = p.frame < 0 ? ordered_json(nullptr) : ordered_json(p.frame);
+    pt["arm"] = {{"positions", Values(p.q_arm)}, {"velocities", Values(p.qd_arm)}};
+    pt["hand"] = {{"positions", Values(p.q_hand)}, {"velocities", Values(p.qd_hand)}};
+    points.push_back(pt);
+  }
+  o["trajectory"] = points;
+  ordered_json skills = ordered_json::array();
+  for (const SkillCall& k : plan.skills) {
+    skills.push_back({{"name", k.name},
+                      {"subtask", k.subtask},
+                      {"t_start", k.t_start},
+                      {"duration_s", k.duration},
+                      {"axis", WriteJsonVector3(k.axis_W)},
+                      {"point", WriteJsonVector3(k.point_W)},
+                      {"turns", k.turns},
+                      {"frequency_hz", k.frequency_hz}});
+  }
+  o["skills"] = skills;
+  return o;
+}
+
+void AppendCsvNumber(double v, std::string* out) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  out->append(buf);
 }
 
 }  // namespace
@@ -25,7 +134,9 @@ std::string WriteCommandsJson(const CommandsFile& file) {
   j["session"] = {{"file", file.session}, {"revision", file.session_revision}, {"results_digest", file.results_digest}};
   j["recording"] = {{"name", file.recording_name}, {"content_hash", file.recording_hash}};
   j["accepted"] = {{"by", file.accepted_by}, {"at", file.accepted_at}};
-  j["robot"] = nullptr;
+  j["robot"] = file.robot ? RobotJson(file.robot->arm_model, file.robot->hand_model, &file.robot->approval,
+                                      file.robot->plan, file.robot->grasps)
+                          : ordered_json(nullptr);
   ordered_json cmds = ordered_json::array();
   for (const TaskCommand& c : file.commands) {
     ordered_json o;
@@ -47,6 +158,49 @@ std::string WriteCommandsJson(const CommandsFile& file) {
   }
   j["commands"] = cmds;
   return j.dump(2) + "\n";
+}
+
+std::string WriteRobotPlanJson(const std::string& arm, const std::string& hand, const RobotPlan& plan,
+                               const std::vector<MappedGrasp>& grasps) {
+  ordered_json j;
+  j["format"] = "pbd-robot-plan";
+  j["version"] = 1;
+  j["robot"] = RobotJson(arm, hand, nullptr, plan, grasps);
+  return j.dump(2) + "\n";
+}
+
+std::string WriteRobotTrajectoryCsv(const RobotCommands& commands) {
+  const RobotPlan& plan = commands.plan;
+  std::string out = "t,subtask,phase,frame";
+  const auto header = [&out](const std::vector<std::string>& names, const char* prefix) {
+    for (const std::string& n : names) {
+      out.push_back(',');
+      out.append(prefix);
+      out.append(n);
+    }
+  };
+  header(plan.arm_joint_names, "");
+  header(plan.hand_joint_names, "");
+  header(plan.arm_joint_names, "qd_");
+  header(plan.hand_joint_names, "qd_");
+  out.push_back('\n');
+  for (const TrajectoryPoint& p : plan.points) {
+    AppendCsvNumber(p.t, &out);
+    out.push_back(',');
+    out.append(std::to_string(p.subtask));
+    out.push_back(',');
+    out.append(p.phase);
+    out.push_back(',');
+    if (p.frame >= 0) out.append(std::to_string(p.frame));
+    for (const Eigen::VectorXd* v : {&p.q_arm, &p.q_hand, &p.qd_arm, &p.qd_hand}) {
+      for (int i = 0; i < v->size(); ++i) {
+        out.push_back(',');
+        AppendCsvNumber((*v)[i], &out);
+      }
+    }
+    out.push_back('\n');
+  }
+  return out;
 }
 
 }  // namespace pbd

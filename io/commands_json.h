@@ -3,14 +3,17 @@
 // docs/schemas/commands.schema.json): the accepted task as a sequence of task-level robot commands
 // — approach, grasp, move, release per subtask, then depart (the phases of Kang §4.2 in robot
 // terms). Units: m; poses {"position": [x, y, z], "quaternion": [w, x, y, z]} in the world frame W.
-// The robot-specific joint trajectories of the translator (Kang §7) extend each command with a
-// "robot" block when a robot is mapped; until then "robot" is null.
+// The translator's robot-specific plan (Kang §7: the mapped grasps, the arm and hand joint
+// trajectories and the skill calls) goes into the "robot" block when a robot is mapped; else it is
+// null. The same trajectory as CSV: WriteRobotTrajectoryCsv.
 
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
+
+#include "core/robot_commands.h"
 
 namespace pbd {
 
@@ -37,9 +40,22 @@ struct CommandsFile {
   std::string accepted_by;
   std::string accepted_at;
   std::vector<TaskCommand> commands;
+  std::optional<RobotCommands> robot;  ///< made through MakeRobotCommands (the acceptance gate)
 };
 
 /// Deterministic JSON (2-space indent, trailing newline).
 std::string WriteCommandsJson(const CommandsFile& file);
+
+/// A plan for review before acceptance (`pbd plan`): {"format": "pbd-robot-plan", "version": 1,
+/// "robot": the same block as the commands file's, with "accepted": null}; infeasible plans too
+/// (their reason, the grasps that were mapped, no trajectory).
+std::string WriteRobotPlanJson(const std::string& arm, const std::string& hand, const RobotPlan& plan,
+                               const std::vector<MappedGrasp>& grasps);
+
+/// The robot trajectory of accepted commands as CSV: a header `t,subtask,phase,frame,<arm joints>,<hand joints>,` then
+/// `qd_<joint>` for every joint; one row per trajectory point; SI units (rad or m, per second for
+/// the velocities); numbers with 9 significant digits. Skill calls are in the JSON only (their
+/// rows have phase "skill").
+std::string WriteRobotTrajectoryCsv(const RobotCommands& commands);
 
 }  // namespace pbd

@@ -129,6 +129,20 @@ nlohmann::ordered_json WriteJsonNumberOrNull(double value) {
   return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
 }
 
+nlohmann::ordered_json WriteJsonVector3(const Eigen::Vector3d& v) {
+  return nlohmann::ordered_json::array({v.x(), v.y(), v.z()});
+}
+
+nlohmann::ordered_json WriteJsonPose(const Eigen::Isometry3d& X) {
+  Eigen::Quaterniond q(X.rotation());
+  q.normalize();
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  nlohmann::ordered_json j;
+  j["position"] = WriteJsonVector3(X.translation());
+  j["quaternion"] = nlohmann::ordered_json::array({q.w(), q.x(), q.y(), q.z()});
+  return j;
+}
+
 nlohmann::ordered_json WriteBreakpointJson(const Breakpoint& b) {
   using nlohmann::ordered_json;
   ordered_json o;

@@ -99,6 +99,13 @@ void CheckJsonFormatVersion(const nlohmann::json& root, const std::string& sourc
 /// A finite number, or null for NaN/inf (how the segmentation and session files write E and margins).
 nlohmann::ordered_json WriteJsonNumberOrNull(double value);
 
+/// A pose as every written format has it: {"position": [x, y, z], "quaternion": [w, x, y, z]}
+/// (unit quaternion with w ≥ 0).
+nlohmann::ordered_json WriteJsonPose(const Eigen::Isometry3d& X);
+
+/// [x, y, z].
+nlohmann::ordered_json WriteJsonVector3(const Eigen::Vector3d& v);
+
 /// One breakpoint as the segmentation and session files write it: frame, t, kind, subtask,
 /// delta_objective, relative_margin, alternative_frame (null when none), low_confidence,
 /// stiller_candidate (null when none).

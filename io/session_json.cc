@@ -22,19 +22,11 @@ constexpr int kOverridesVersion = 1;
 // ---------------------------------------------------------------------------------------------
 // Writing
 
-ordered_json Number(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+ordered_json Number(double v) { return WriteJsonNumberOrNull(v); }
 
-ordered_json Vec3(const Eigen::Vector3d& v) { return ordered_json::array({v.x(), v.y(), v.z()}); }
+ordered_json Vec3(const Eigen::Vector3d& v) { return WriteJsonVector3(v); }
 
-ordered_json Pose(const Eigen::Isometry3d& X) {
-  Eigen::Quaterniond q(X.rotation());
-  q.normalize();
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
-  ordered_json j;
-  j["position"] = Vec3(X.translation());
-  j["quaternion"] = ordered_json::array({q.w(), q.x(), q.y(), q.z()});
-  return j;
-}
+ordered_json Pose(const Eigen::Isometry3d& X) { return WriteJsonPose(X); }
 
 ordered_json OptionalPose(const std::optional<Eigen::Isometry3d>& X) {
   return X ? Pose(*X) : ordered_json(nullptr);

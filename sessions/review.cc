@@ -22,6 +22,7 @@
 #include "sessions/grasp_report.h"
 #include "sessions/review_panels.h"
 #include "sessions/scene_builder.h"
+#include "sessions/scene_drawer.h"
 #include "sessions/segment_report.h"
 #include "sessions/workflow.h"
 
@@ -64,38 +65,6 @@ GraspReport MakeStoredGraspReport(const GraspRecognition& g, const std::string& 
   return report;
 }
 
-// Renders with the requested renderer; the Embree fallback when EGL cannot start.
-class SceneDrawer {
- public:
-  SceneDrawer(render::RendererKind kind, int scale) : kind_(kind), scale_(scale) {}
-
-  render::Image Draw(const render::Scene& scene, const render::Camera& camera, int width, int height) {
-    render::RenderOptions o;
-    o.width = width * scale_;
-    o.height = height * scale_;
-    if (renderer_ == nullptr) {
-      try {
-        renderer_ = render::Renderer::Make(kind_);
-      } catch (const render::RendererUnavailable& e) {
-        if (kind_ != render::RendererKind::kEgl) throw;
-        fallback_reason_ = e.what();
-        renderer_ = render::Renderer::Make(render::RendererKind::kEmbree);
-      }
-    }
-    return renderer_->Render(scene, camera, o);
-  }
-  const std::string& fallback_reason() const { return fallback_reason_; }
-
- private:
-  render::RendererKind kind_;
-  int scale_;
-  std::unique_ptr<render::Renderer> renderer_;
-  std::string fallback_reason_;
-};
-
-render::Camera FrameOn(const render::Scene& scene, render::CameraPreset preset, double aspect, double margin) {
-  return render::MakeFramingCamera(render::CalcSceneBounds(scene), preset, aspect, margin);
-}
 
 // A scene holding only the grasped object and the hand (other objects dropped), for close-ups.
 render::Scene KeepOnly(const render::Scene& scene, const std::string& object_id) {

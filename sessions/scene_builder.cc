@@ -167,13 +167,7 @@ render::Scene MakeHandObjectScene(const Demonstration& demo, int frame, const st
       scene.points.push_back({X_WO->translation(), options.marker_radius, options.object_color});
       continue;
     }
-    render::SceneMesh m;
-    m.name = object.id;
-    m.X_WM = *X_WO;
-    m.color = options.object_color;
-    for (const Eigen::Vector3d& v : object.mesh.vertices) m.vertices.push_back(v.cast<float>());
-    m.triangles = object.mesh.triangles;
-    for (const Eigen::Vector3d& nv : object.mesh.normals) m.normals.push_back(nv.cast<float>());
+    render::SceneMesh m = MakeSceneMesh(object.mesh, object.id, *X_WO, options.object_color);
     if (object.texture != nullptr && !object.mesh.uvs.empty()) {
       m.texture = object.texture;
       for (const Eigen::Vector2d& uv : object.mesh.uvs) m.uvs.push_back(uv.cast<float>());
@@ -181,6 +175,20 @@ render::Scene MakeHandObjectScene(const Demonstration& demo, int frame, const st
     scene.meshes.push_back(std::move(m));
   }
   return scene;
+}
+
+render::SceneMesh MakeSceneMesh(const TriangleMesh& mesh, const std::string& name, const Eigen::Isometry3d& X_WM,
+                                const render::Rgba& color) {
+  render::SceneMesh m;
+  m.name = name;
+  m.X_WM = X_WM;
+  m.color = color;
+  m.vertices.reserve(mesh.vertices.size());
+  for (const Eigen::Vector3d& v : mesh.vertices) m.vertices.push_back(v.cast<float>());
+  m.triangles = mesh.triangles;
+  m.normals.reserve(mesh.normals.size());
+  for (const Eigen::Vector3d& nv : mesh.normals) m.normals.push_back(nv.cast<float>());
+  return m;
 }
 
 }  // namespace pbd

@@ -56,6 +56,10 @@ render::Scene MakeHandObjectScene(const Demonstration& demo, int frame, const st
 /// span no volume.
 render::SceneMesh MakeConvexHullMesh(const std::vector<Eigen::Vector3d>& points, const std::string& name);
 
+/// `mesh` (frame M, m) as a scene mesh placed at X_WM: vertices and normals as floats; untextured.
+render::SceneMesh MakeSceneMesh(const TriangleMesh& mesh, const std::string& name, const Eigen::Isometry3d& X_WM,
+                                const render::Rgba& color);
+
 /// The frame whose time is nearest `t` (s); ties go to the earlier frame. Throws InputError for
 /// a demonstration without frames.
 int FindNearestFrame(const Demonstration& demo, double t);

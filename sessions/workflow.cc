@@ -304,7 +304,8 @@ CommandsFile MakeCommandsFile(const StoredSession& stored, const PipelineInputs&
   return c;
 }
 
-void EmitCommands(const std::filesystem::path& session_path, const std::filesystem::path& out) {
+void EmitCommands(const std::filesystem::path& session_path, const std::filesystem::path& out,
+                  const std::optional<RobotSystemOptions>& robot) {
   const StoredSession stored = LoadSession(session_path);
   const PipelineInputs inputs = LoadSessionInputs(stored);
   const std::vector<std::string> why = CheckEmitGate(stored, inputs);
@@ -313,7 +314,36 @@ void EmitCommands(const std::filesystem::path& session_path, const std::filesyst
     for (size_t i = 0; i < why.size(); ++i) msg += (i ? "; " : "") + why[i];
     throw InputError(msg);
   }
-  WriteFileAtomic(out, WriteCommandsJson(MakeCommandsFile(stored, inputs)));
+  CommandsFile file = MakeCommandsFile(stored, inputs);
+  if (!robot) {
+    WriteFileAtomic(out, WriteCommandsJson(file));
+    return;
+  }
+  const std::unique_ptr<RobotSystem> system = RobotSystem::Load(*robot);
+  const TaskTranslation translation = TranslateTask(*system, inputs, stored.session.results);
+  if (!translation.plan.feasible) {
+    throw InputError(session_path.string() + ": not emitted: robot plan infeasible: " + translation.plan.reason);
+  }
+  PlanApproval approval;
+  const Acceptance& a = stored.session.acceptance;
+  approval.accepted = a.state == AcceptanceState::kAccepted;
+  approval.by = a.by;
+  approval.at = a.at;
+  approval.results_digest = a.digest;
+  std::vector<MappedGrasp> grasps;
+  for (const SubtaskTranslation& st : translation.subtasks) grasps.push_back(st.grasp);
+  file.robot = MakeRobotCommands(translation.arm_name, translation.hand_name, translation.plan, grasps, approval);
+  std::filesystem::path csv = out;
+  csv.replace_extension(".csv");
+  WriteFileAtomic(out, WriteCommandsJson(file));
+  WriteFileAtomic(csv, WriteRobotTrajectoryCsv(*file.robot));
+}
+
+TaskTranslation TranslateSession(const std::filesystem::path& session_path, const RobotSystem& robot,
+                                 const TranslationParams& params) {
+  const StoredSession stored = LoadSession(session_path);
+  const PipelineInputs inputs = LoadSessionInputs(stored);
+  return TranslateTask(robot, inputs, stored.session.results, params);
 }
 
 std::vector<std::string> DiffSessions(const Session& before, const Session& after) {

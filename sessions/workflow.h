@@ -5,12 +5,14 @@
 // was read, and leaving the session byte-identical when anything fails.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/session.h"
 #include "io/commands_json.h"
 #include "sessions/pipeline.h"
+#include "sessions/translation.h"
 
 namespace pbd {
 
@@ -81,7 +83,17 @@ std::vector<std::string> CheckEmitGate(const StoredSession& stored, const Pipeli
 
 /// `pbd emit`: the robot commands file (docs/sessions.md "Commands"). Throws InputError listing
 /// CheckEmitGate's reasons when the session may not be emitted.
-void EmitCommands(const std::filesystem::path& session_path, const std::filesystem::path& out);
+/// With `robot`, the task translator (sessions/translation.h) maps the grasps onto that arm and
+/// hand and plans the motion; the commands file then carries the "robot" block and the trajectory
+/// is also written as CSV next to it (`out` with the extension ".csv"). An infeasible plan is
+/// refused with its reason and nothing is written.
+void EmitCommands(const std::filesystem::path& session_path, const std::filesystem::path& out,
+                  const std::optional<RobotSystemOptions>& robot = std::nullopt);
+
+/// The translator on a session (`pbd plan`): its results as they stand (stale results are used as
+/// they are; the caller says so). Throws InputError for a session or robot that cannot be read.
+TaskTranslation TranslateSession(const std::filesystem::path& session_path, const RobotSystem& robot,
+                                 const TranslationParams& params = {});
 
 /// The commands of a session (no gate check; EmitCommands checks): per subtask approach (the hand
 /// pose at the grasp frame), grasp (the label in force and its virtual fingers), move (the object's

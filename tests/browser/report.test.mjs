@@ -44,7 +44,7 @@ fs.mkdirSync(scratch, { recursive: true });
 // --- JSON Schemas --------------------------------------------------------------------------
 const ajv = new Ajv2020({ allErrors: true, strict: true });
 const schemas = {};
-for (const name of ['recording', 'session', 'overrides', 'commands']) {
+for (const name of ['recording', 'session', 'overrides', 'commands', 'robot-plan', 'robot']) {
   schemas[name] = ajv.compile(JSON.parse(fs.readFileSync(path.join(root, 'docs', 'schemas', `${name}.schema.json`), 'utf8')));
 }
 function validate(kind, file) {
@@ -151,6 +151,36 @@ run('emit', 'task.session.json', '-o', 'commands.json');
 const commands = validate('commands', path.join(scratch, 'commands.json'));
 check(commands.commands.filter((c) => c.op === 'grasp').length === 3, 'three grasp commands');
 validate('session', path.join(scratch, 'task.session.json'));
+
+// --- The translator's plan and the robot files ------------------------------------------------
+// `pbd plan` exits 4 for an infeasible plan and still writes plan.json.
+let planStatus = 0;
+try { run('plan', 'task.session.json', '-o', 'plan', '--no-images'); } catch (e) { planStatus = e.status; }
+check(planStatus === 0 || planStatus === 4, `pbd plan ran (exit ${planStatus})`);
+const plan = validate('robot-plan', path.join(scratch, 'plan', 'plan.json'));
+check(plan.robot.accepted === null && (plan.robot.feasible || plan.robot.reason.length > 0),
+  'the plan is unaccepted and says why when infeasible');
+const robotFiles = [];
+(function walk(dir) {
+  for (const e of fs.readdirSync(dir, { withFileTypes: true })) {
+    const p = path.join(dir, e.name);
+    if (e.isDirectory()) walk(p);
+    else if (e.name.endsWith('.robot.json')) robotFiles.push(p);
+  }
+})(path.join(root, 'assets', 'robots'));
+check(robotFiles.length >= 11, `${robotFiles.length} robot files`);
+for (const f of robotFiles) validate('robot', f);
+
+// A feasible plan end to end: the bundled pick-and-place onto the PUMA 560 with the Utah/MIT hand.
+fs.copyFileSync(path.join(root, 'assets', 'recordings', 'pick_and_place_cylinder.json'), path.join(scratch, 'pick.json'));
+run('analyze', 'pick.json', '-o', 'pick.session.json');
+run('accept', 'pick.session.json', '--by', 'browser-test');
+run('emit', 'pick.session.json', '-o', 'pick.commands.json', '--hand', 'utah_mit_hand');
+const robotCommands = validate('commands', path.join(scratch, 'pick.commands.json'));
+check(robotCommands.robot !== null && robotCommands.robot.feasible && robotCommands.robot.trajectory.length > 100,
+  `robot block with ${robotCommands.robot ? robotCommands.robot.trajectory.length : 0} trajectory points`);
+const csvLines = fs.readFileSync(path.join(scratch, 'pick.commands.csv'), 'utf8').trim().split('\n');
+check(csvLines.length === robotCommands.robot.trajectory.length + 1, 'the CSV has one row per trajectory point');
 
 console.log(failures === 0 ? 'all browser checks passed' : `${failures} browser check(s) failed`);
 process.exit(failures === 0 ? 0 : 1);

@@ -1,0 +1,119 @@
+#pragma once
+// The task translator run on a session (Kang §7, Fig. 74; docs/translator.md "From a session"):
+// for each subtask the human grasp in force is mapped onto the robot hand — the local functional
+// mapping of its virtual fingers (§7.4), then the power grasp (§7.7) for a volar label or the
+// fingertip precision grasp (§7.8) otherwise, with its quality measures — and the arm's motion for
+// the whole task is planned around those grasps (§7.5), screw-turning hints becoming skill calls.
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/power_grasp.h"
+#include "core/precision_grasp.h"
+#include "core/robot_collision.h"
+#include "core/robot_model.h"
+#include "core/robot_plan.h"
+#include "core/session.h"
+#include "sessions/pipeline.h"
+
+namespace pbd {
+
+/// Which robot: robot files (docs/robots.md) or bundled names ("puma560", "utah_mit_hand",
+/// "salisbury_hand", "parallel_jaw_gripper": assets/robots/<name>.robot.json).
+struct RobotSystemOptions {
+  std::string arm = "puma560";
+  std::string hand = "utah_mit_hand";
+  /// The arm's base in W; absent: placed automatically where every grasp, approach and release
+  /// pose of the task is reachable (docs/translator.md "Arm placement").
+  std::optional<Eigen::Isometry3d> X_WA;
+  /// How the hand sits on the flange (docs/translator.md "Mounting the hand"): "wrist" (the arm
+  /// behind the wrist, along the pivot's −x, like a forearm), "back" (behind the palm, along −z),
+  /// "thumb-side" (beside the primary finger, along −y); empty: the first of those three from which
+  /// the task can be planned.
+  std::string mount;
+  /// Clearance (m) between the hand's extent on the mounting side and the flange.
+  double mount_standoff = 0.03;
+};
+
+/// The loaded arm and hand with what planning needs of them. Not copyable (the system points into it).
+class RobotSystem {
+ public:
+  /// Loads both robot files (a name without '/' or '.json' is a bundled model). Throws InputError
+  /// naming the file; when the arm has no arm declaration or the hand no hand declaration.
+  static std::unique_ptr<RobotSystem> Load(const RobotSystemOptions& options);
+
+  RobotSystem(const RobotSystem&) = delete;
+  RobotSystem& operator=(const RobotSystem&) = delete;
+
+  const RobotModel& arm() const { return *arm_; }
+  const RobotModel& hand() const { return *hand_; }
+  const RobotCollisionModel& hand_collision() const { return *hand_collision_; }
+  const RobotCollisionModel& arm_collision() const { return *arm_collision_; }
+  const std::string& arm_name() const { return arm_name_; }
+  const std::string& hand_name() const { return hand_name_; }
+  /// The mounts to try, in order (one when RobotSystemOptions::mount names it): name and X_FB, the
+  /// hand's base in the flange frame.
+  const std::vector<std::pair<std::string, Eigen::Isometry3d>>& mounts() const { return mounts_; }
+  /// True when the arm is the PUMA 560 and its closed-form IK reproduces the model's kinematics.
+  bool closed_form_ik() const { return closed_form_ik_; }
+  /// The arm system at base X_WA with mount `mount` (index into mounts()), with its IK (closed
+  /// form or damped least squares).
+  ArmHandSystem MakeArmHandSystem(const Eigen::Isometry3d& X_WA, int mount) const;
+  const RobotSystemOptions& options() const { return options_; }
+
+ private:
+  RobotSystem() = default;
+  RobotSystemOptions options_;
+  std::unique_ptr<RobotModel> arm_, hand_;
+  std::unique_ptr<RobotCollisionModel> hand_collision_, arm_collision_;
+  std::string arm_name_, hand_name_;
+  std::vector<std::pair<std::string, Eigen::Isometry3d>> mounts_;
+  bool closed_form_ik_ = false;
+};
+
+struct TranslationParams {
+  PowerGraspParams power;
+  PrecisionGraspParams precision;
+  PlanParams plan;
+  double surface_spacing = 0.003;  ///< m; Kang §7.6: object points 1–3 mm apart
+};
+
+struct SubtaskTranslation {
+  int subtask = 0;
+  std::string object_id;
+  std::string grasp_label;   ///< GraspTypeId of the label in force
+  MappedGrasp grasp;         ///< at the recognition frame, in W
+  int grasp_frame = 0;       ///< the recognition frame the grasp was mapped at
+  double mapping_ms = 0;
+};
+
+struct TaskTranslation {
+  std::string arm_name;
+  std::string hand_name;
+  Eigen::Isometry3d X_WA = Eigen::Isometry3d::Identity();
+  bool arm_placed_automatically = false;
+  std::string mount;          ///< the mount planned with
+  int mount_index = 0;        ///< into RobotSystem::mounts()
+  std::vector<SubtaskTranslation> subtasks;
+  RobotPlan plan;
+  double planning_ms = 0;
+  std::vector<std::string> warnings;  ///< one line each (e.g. a subtask without a recognised grasp)
+};
+
+/// Maps every subtask's grasp and plans the task. A subtask without a grasped object or a
+/// recognised grasp makes the plan infeasible with that reason (nothing is silently skipped).
+/// Throws InputError for results that do not fit the inputs.
+TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& inputs, const SessionResults& results,
+                              const TranslationParams& params = {});
+
+/// Kang §7.5: the robot hand's base relative to the human hand frame H when the robot's pivot frame
+/// sits on the human palm's pivot (centre of the volar palm surface, z out of the palm, x from the
+/// thumb across to the fingers): the fixed relative pose the pregrasp starts from.
+Eigen::Isometry3d CalcHumanToRobotHand(const HandModel& human, const RobotModel& hand);
+
+}  // namespace pbd

@@ -1,0 +1,145 @@
+// Kang §7.8 on the bundled hands (assets/robots): the fingertip precision grasp of Fig. 78 (thumb
+// against index + middle on a block) for the Utah/MIT and Salisbury layouts, and the Chapter 8 peg
+// (Fig. 89, the five-fingered prismatic grasp {(1)(2345)}) for the Utah/MIT hand.
+#include <cmath>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/functional_mapping.h"
+#include "core/precision_grasp.h"
+#include "core/primitive_shapes.h"
+#include "core/robot_collision.h"
+#include "io/robot_description.h"
+#include "tests/core/contact_support.h"
+#include "tests/test_support.h"
+
+namespace pbd {
+namespace {
+
+// A human fingertip (distal segment) contact.
+ContactPoint HumanTip(int finger, const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
+  return testing::MakeContact(finger, 2, p, n.normalized());
+}
+
+struct Scene {
+  TriangleMesh mesh;
+  CollisionObject object;
+  std::vector<OrientedPoint> points;
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+};
+
+Scene MakeScene(TriangleMesh mesh, const Eigen::Isometry3d& X_WO) {
+  SurfaceSamplingParams sampling;
+  sampling.spacing = 0.0025;
+  std::vector<OrientedPoint> points = CalcOrientedSurfacePoints(mesh, sampling);
+  CollisionObject object = CollisionObject::Make(mesh, "object");
+  return Scene{std::move(mesh), std::move(object), std::move(points), X_WO};
+}
+
+FunctionalMapping MapGrasp(const RobotModel& hand, const std::vector<std::vector<int>>& vfs) {
+  VirtualFingerConfiguration config;
+  for (const std::vector<int>& fingers : vfs) {
+    VirtualFinger vf;
+    vf.fingers = fingers;
+    vf.cohesive_index = fingers.size() == 1 ? 1.0 : 0.9;
+    config.vfs.push_back(vf);
+  }
+  return MapVirtualFingers(*hand.hand(), config);
+}
+
+// The acceptance checks: feasible, every fingertip within 2 mm of the surface, joint limits held,
+// no link penetrating the object (the §7.6 collision model; the resting fingertips ≤ 0.5 mm).
+void ExpectAcceptableGrasp(const RobotModel& hand, const Scene& scene, const PrecisionGraspResult& r,
+                           std::size_t contacts) {
+  const MappedGrasp& g = r.grasp;
+  ASSERT_TRUE(g.feasible) << g.reason;
+  ASSERT_EQ(g.contacts.size(), contacts);
+  EXPECT_TRUE(hand.WithinLimits(g.q));
+  const Eigen::Isometry3d X_OW = scene.X_WO.inverse();
+  const std::vector<Eigen::Isometry3d> X_WL = hand.CalcLinkPoses(g.q, g.X_WB);
+  std::vector<int> tips;
+  for (const RobotContact& c : g.contacts) {
+    const RobotFinger& f = hand.hand()->fingers[static_cast<std::size_t>(c.finger)];
+    tips.push_back(f.tip_link);
+    const double gap =
+        scene.object.CalcPointDistance(X_OW * (X_WL[static_cast<std::size_t>(f.tip_link)] * f.p_LT)).distance -
+        f.tip_radius;
+    EXPECT_LE(std::abs(gap), 0.002) << f.name;
+  }
+  const RobotCollisionModel collision = RobotCollisionModel::Make(hand);
+  const PosedRobotHand posed = collision.Pose(g.X_WB, g.q);
+  for (std::size_t link = 0; link < hand.links().size(); ++link) {
+    const LinkCollisionShapes& shapes = posed.links[link];
+    if (shapes.segments.empty() && shapes.polyhedra.empty()) continue;
+    const LinkObjectProximity p = CalcLinkObjectProximity(shapes, scene.object, scene.X_WO);
+    const bool tip = std::find(tips.begin(), tips.end(), static_cast<int>(link)) != tips.end();
+    EXPECT_GE(p.distance, tip ? -0.0005 : 0.0) << hand.links()[link].name;
+    if (!tip) {
+      EXPECT_FALSE(p.penetrating) << hand.links()[link].name;
+    }
+  }
+  EXPECT_TRUE(FindFingerCollisions(posed).empty());
+  EXPECT_GE(r.compatibility, r.initial_compatibility);
+  EXPECT_GT(g.quality.compatibility, 0.0);
+  EXPECT_TRUE(g.quality.force_closure);
+  EXPECT_GT(g.quality.epsilon, 0.0);
+}
+
+// Fig. 78: a 6 × 3 × 6 cm block held by the thumb (−y face) against index and middle (+y face),
+// 4 cm up (the Kang §5.6.1 Example 1 layout, assets/grasps/example1_prismatic_three_finger.json).
+// The robot fingertips (Ø 2–2.2 cm) are spread wider than the human ones (2 cm apart).
+std::vector<ContactPoint> BlockPinch(const Scene& s) {
+  const Eigen::Matrix3d R = s.X_WO.linear();
+  return {HumanTip(1, s.X_WO * Eigen::Vector3d(0, -0.015, 0.04), R * Eigen::Vector3d(0, -1, 0)),
+          HumanTip(2, s.X_WO * Eigen::Vector3d(-0.01, 0.015, 0.04), R * Eigen::Vector3d(0, 1, 0)),
+          HumanTip(3, s.X_WO * Eigen::Vector3d(0.01, 0.015, 0.04), R * Eigen::Vector3d(0, 1, 0))};
+}
+
+Eigen::Isometry3d ObjectPose() {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.5, 0.1, 0.02);
+  X.linear() = Eigen::AngleAxisd(-0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return X;
+}
+
+TEST(PrecisionGraspMappingTest, UtahMitFingertipPrecisionGraspOfABlock) {
+  const RobotModel hand = LoadRobot(testing::AssetDir() / "robots" / "utah_mit_hand.robot.json");
+  const Scene scene = MakeScene(MakeBox(0.06, 0.03, 0.06), ObjectPose());
+  const FunctionalMapping mapping = MapGrasp(hand, {{1}, {2, 3}});
+  const PrecisionGraspResult r = CalcPrecisionGrasp(hand, mapping, BlockPinch(scene), scene.object, scene.points,
+                                                    scene.X_WO, Eigen::Vector3d(0, 0, 0.03));
+  ExpectAcceptableGrasp(hand, scene, r, mapping.assignments[1].robot_fingers.size() + 1);
+}
+
+TEST(PrecisionGraspMappingTest, SalisburyFingertipPrecisionGraspOfABlock) {
+  const RobotModel hand = LoadRobot(testing::AssetDir() / "robots" / "salisbury_hand.robot.json");
+  const Scene scene = MakeScene(MakeBox(0.06, 0.03, 0.06), ObjectPose());
+  const FunctionalMapping mapping = MapGrasp(hand, {{1}, {2, 3}});
+  const PrecisionGraspResult r = CalcPrecisionGrasp(hand, mapping, BlockPinch(scene), scene.object, scene.points,
+                                                    scene.X_WO, Eigen::Vector3d(0, 0, 0.03));
+  ExpectAcceptableGrasp(hand, scene, r, 3);
+}
+
+TEST(PrecisionGraspMappingTest, UtahMitPegOfChapter8) {
+  // Fig. 89: the peg (Ø 2.5 cm, 9 cm) upright, the thumb on one side, the four fingers spread along
+  // its axis on the other (the hand approaches from the side).
+  const RobotModel hand = LoadRobot(testing::AssetDir() / "robots" / "utah_mit_hand.robot.json");
+  const Scene scene = MakeScene(MakePeg(), ObjectPose());
+  const double r = 0.0125;
+  const Eigen::Matrix3d R = scene.X_WO.linear();
+  std::vector<ContactPoint> human = {HumanTip(1, scene.X_WO * Eigen::Vector3d(-r, 0, 0.045), R * Eigen::Vector3d(-1, 0, 0))};
+  for (int f = 2; f <= 5; ++f) {
+    const double a = 0.15 * (f - 3.5);
+    const Eigen::Vector3d n(std::cos(a), std::sin(a), 0);
+    human.push_back(HumanTip(f, scene.X_WO * (Eigen::Vector3d(0, 0, 0.075 - 0.018 * (f - 2)) + r * n), R * n));
+  }
+  const FunctionalMapping mapping = MapGrasp(hand, {{1}, {2, 3, 4, 5}});
+  const PrecisionGraspResult result = CalcPrecisionGrasp(hand, mapping, human, scene.object, scene.points, scene.X_WO,
+                                                         Eigen::Vector3d(0, 0, 0.045));
+  ExpectAcceptableGrasp(hand, scene, result, 4);
+}
+
+}  // namespace
+}  // namespace pbd

@@ -1,0 +1,200 @@
+#include "sessions/translation.h"
+
+#include <filesystem>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/robot_collision.h"
+#include "sessions/workflow.h"
+#include "tests/test_support.h"
+
+namespace pbd {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+TEST(RobotSystemTest, BundledPumaUsesTheClosedFormAndOffersThreeMounts) {
+  const std::unique_ptr<RobotSystem> robot = RobotSystem::Load({});
+  EXPECT_EQ(robot->arm_name(), "puma560");
+  EXPECT_EQ(robot->hand_name(), "utah_mit_hand");
+  // The bundled URDF reproduces Corke's DH kinematics (with its flange offset): closed-form IK.
+  EXPECT_TRUE(robot->closed_form_ik());
+  ASSERT_EQ(robot->mounts().size(), 3u);
+  EXPECT_EQ(robot->mounts()[0].first, "wrist");
+  EXPECT_EQ(robot->mounts()[1].first, "back");
+  EXPECT_EQ(robot->mounts()[2].first, "thumb-side");
+  // Each mount faces the flange's z onto the hand from its side: for "back" that is the pivot's z.
+  const RobotHandDeclaration& hand = *robot->hand().hand();
+  const Eigen::Isometry3d X_BP =
+      robot->hand().CalcLinkPoses(robot->hand().MidPositions())[static_cast<std::size_t>(hand.pivot_link)] * hand.X_LP;
+  const Eigen::Isometry3d X_BF_back = robot->mounts()[1].second.inverse();
+  EXPECT_TRUE(X_BF_back.linear().col(2).isApprox(X_BP.linear().col(2), 1e-12));
+  // The flange lies behind the palm: its offset from the pivot points against the pivot's z.
+  EXPECT_LT((X_BF_back.translation() - X_BP.translation()).dot(X_BP.linear().col(2)), -0.03 + 1e-9);
+  // The IK of the system reproduces a reachable flange pose.
+  const ArmHandSystem system = robot->MakeArmHandSystem(Eigen::Isometry3d::Identity(), 0);
+  Eigen::VectorXd q(6);
+  q << 0.2, -0.6, 0.4, 0.3, -0.5, 0.7;
+  const RobotArmDeclaration& arm = *robot->arm().arm();
+  const Eigen::Isometry3d X_AF = robot->arm().CalcLinkPoses(q)[static_cast<std::size_t>(arm.flange_link)] * arm.X_LF;
+  const std::optional<Eigen::VectorXd> back = system.ik(X_AF, q);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_LT((*back - q).norm(), 1e-6);
+}
+
+TEST(RobotSystemTest, BadChoicesAreClearErrors) {
+  RobotSystemOptions o;
+  o.mount = "elbow";
+  try {
+    RobotSystem::Load(o);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "robot system: mount 'elbow': expected one of wrist, back, thumb-side");
+  }
+  RobotSystemOptions swapped;
+  swapped.arm = "utah_mit_hand";  // a hand file where the arm goes
+  try {
+    RobotSystem::Load(swapped);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("utah_mit_hand.robot.json: arm: expected an arm declaration (flange link), got none"));
+  }
+  RobotSystemOptions missing;
+  missing.hand = "no_such_hand";
+  EXPECT_THROW(RobotSystem::Load(missing), InputError);
+}
+
+TEST(RobotSystemTest, HumanToRobotHandPutsThePivotOnThePalm) {
+  // Kang §7.5: the robot's pivot frame on the human palm's: origin at the palm's effective contact
+  // point, z along its outward volar normal.
+  const HandModel human = HandModel::Make({});
+  const std::unique_ptr<RobotSystem> robot = RobotSystem::Load({});
+  const Eigen::Isometry3d X_HB = CalcHumanToRobotHand(human, robot->hand());
+  const RobotHandDeclaration& hand = *robot->hand().hand();
+  const Eigen::Isometry3d X_HP =
+      X_HB * robot->hand().CalcLinkPoses(robot->hand().MidPositions())[static_cast<std::size_t>(hand.pivot_link)] *
+      hand.X_LP;
+  const HandPose pose = human.CalcForwardKinematics(HandJoints::Zero());
+  EXPECT_LT((X_HP.translation() - pose.p_HP).norm(), 1e-12);
+  EXPECT_TRUE(X_HP.linear().col(2).isApprox(pose.n_HP.normalized(), 1e-12));
+  // x runs from the thumb towards the fingers: positive along the hand's distal axis.
+  EXPECT_GT(X_HP.linear().col(0).x(), 0.5);
+}
+
+class TranslationTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::MakeTempDir("translation");
+    session_ = dir_ / "pick.session.json";
+    std::filesystem::copy_file(testing::AssetDir() / "recordings/pick_and_place_cylinder.json",
+                               dir_ / "pick_and_place_cylinder.json");
+    // With the §6.3.1 hand-pose adjustment, as `pbd analyze` runs: the grasp's contacts depend on it.
+    AnalyzeRecording(dir_ / "pick_and_place_cylinder.json", session_, {});
+  }
+  std::filesystem::path dir_, session_;
+};
+
+TEST_F(TranslationTest, CylinderPowerGraspMapsOntoTheUtahMitHand) {
+  const std::unique_ptr<RobotSystem> robot = RobotSystem::Load({});
+  const TaskTranslation t = TranslateSession(session_, *robot);
+  ASSERT_EQ(t.subtasks.size(), 1u);
+  const SubtaskTranslation& st = t.subtasks[0];
+  EXPECT_EQ(st.object_id, "cylinder");
+  EXPECT_EQ(st.grasp.kind, RobotGraspKind::kPower);  // a volar (power) label: Kang §7.7
+  ASSERT_TRUE(st.grasp.feasible) << st.grasp.reason;
+  EXPECT_EQ(st.grasp.max_penetration, 0.0);
+  EXPECT_GT(st.grasp.quality.epsilon, 0.0);
+  EXPECT_TRUE(st.grasp.quality.force_closure);
+  for (const RobotContact& c : st.grasp.contacts) EXPECT_LE(c.gap, 0.002 + 1e-12);
+  EXPECT_TRUE(robot->hand().WithinLimits(st.grasp.q));
+  // The functional mapping assigns the human thumb's VF to the primary finger (Fig. 73).
+  bool thumb_to_primary = false;
+  for (const VirtualFingerAssignment& a : st.grasp.functional.assignments) {
+    for (int rf : a.robot_fingers) {
+      const bool has_thumb = std::find(a.human_fingers.begin(), a.human_fingers.end(), 1) != a.human_fingers.end();
+      if (has_thumb && robot->hand().hand()->fingers[static_cast<std::size_t>(rf)].role == RobotFingerRole::kPrimary) {
+        thumb_to_primary = true;
+      }
+    }
+  }
+  EXPECT_TRUE(thumb_to_primary);
+  // The whole plan (Kang §7.5) is feasible: the PUMA placed automatically, the hand mounted at the
+  // wrist, the phases in order, the grasp state at the mapped grasp carried with the object.
+  ASSERT_TRUE(t.plan.feasible) << t.plan.reason;
+  EXPECT_TRUE(t.arm_placed_automatically);
+  EXPECT_EQ(t.mount, "wrist");
+  std::vector<std::string> phases;
+  for (const TrajectoryPoint& p : t.plan.points) {
+    if (phases.empty() || phases.back() != p.phase) phases.push_back(p.phase);
+  }
+  EXPECT_EQ(phases, (std::vector<std::string>{"pregrasp", "approach", "grasp", "manipulation", "ungrasp", "depart"}));
+  const ArmHandSystem system = robot->MakeArmHandSystem(t.X_WA, t.mount_index);
+  const Eigen::VectorXd v_arm = robot->arm().VelocityLimits();
+  for (std::size_t k = 1; k < t.plan.points.size(); ++k) {
+    const TrajectoryPoint& a = t.plan.points[k - 1];
+    const TrajectoryPoint& b = t.plan.points[k];
+    ASSERT_GT(b.t, a.t);
+    EXPECT_TRUE(robot->arm().WithinLimits(b.q_arm));
+    EXPECT_TRUE(robot->hand().WithinLimits(b.q_hand));
+    for (int j = 0; j < 6; ++j) EXPECT_LE(std::abs(b.q_arm[j] - a.q_arm[j]) / (b.t - a.t), v_arm[j] * (1 + 1e-9));
+  }
+  for (const TrajectoryPoint& p : t.plan.points) {
+    if (p.phase != "grasp") continue;
+    EXPECT_TRUE(p.q_hand.isApprox(st.grasp.q));
+    break;
+  }
+  EXPECT_GT(t.plan.subtasks[0].checked_states, 100);
+  EXPECT_GE(t.plan.subtasks[0].min_clearance, 0.0);
+}
+
+TEST_F(TranslationTest, EmitWithAHandWritesTheRobotBlockAndTheCsv) {
+  DecideSession(session_, AcceptanceState::kAccepted, 0, "ana", "");
+  const std::filesystem::path out = dir_ / "commands.json";
+  EmitCommands(session_, out, RobotSystemOptions{});
+  const std::string json = testing::ReadFile(out);
+  EXPECT_THAT(json, HasSubstr("\"arm\": \"puma560\""));
+  EXPECT_THAT(json, HasSubstr("\"hand\": \"utah_mit_hand\""));
+  EXPECT_THAT(json, HasSubstr("\"by\": \"ana\""));
+  EXPECT_THAT(json, HasSubstr("\"phase\": \"manipulation\""));
+  const std::string csv = testing::ReadFile(dir_ / "commands.csv");
+  EXPECT_THAT(csv, StartsWith("t,subtask,phase,frame,joint1,joint2,joint3,joint4,joint5,joint6,"));
+  EXPECT_THAT(csv, HasSubstr(",qd_joint1,"));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n') > 100, true);
+}
+
+TEST_F(TranslationTest, EmitWithAHandRefusesAnInfeasiblePlanAndWritesNothing) {
+  DecideSession(session_, AcceptanceState::kAccepted, 0, "ana", "");
+  RobotSystemOptions far;
+  Eigen::Isometry3d X_WA = Eigen::Isometry3d::Identity();
+  X_WA.translation() = Eigen::Vector3d(5.0, 5.0, 0.5);  // 7 m away: nothing is reachable
+  far.X_WA = X_WA;
+  const std::filesystem::path out = dir_ / "commands.json";
+  try {
+    EmitCommands(session_, out, far);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("not emitted: robot plan infeasible: the arm's given base does not serve the task: "
+                                    "of 3 base and mount choice(s), 0 reach every grasp"));
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "commands.csv"));
+  // Without a hand the task-level commands are written as before ("robot": null).
+  EmitCommands(session_, out);
+  EXPECT_THAT(testing::ReadFile(out), HasSubstr("\"robot\": null"));
+}
+
+TEST_F(TranslationTest, EmitWithAHandIsGatedByAcceptance) {
+  try {
+    EmitCommands(session_, dir_ / "commands.json", RobotSystemOptions{});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("not emitted"));
+    EXPECT_THAT(e.what(), ::testing::Not(HasSubstr("robot plan")));  // the acceptance gate comes first
+  }
+}
+
+}  // namespace
+}  // namespace pbd
