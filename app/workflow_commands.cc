@@ -35,6 +35,8 @@ struct WorkflowCommands {
   std::string review_session, review_out, review_renderer = "egl";
   int review_scale = 1;
   bool review_no_video = false;
+  std::vector<std::string> review_robots, batch_robots;
+  std::string review_robot_arm = "puma560", batch_robot_arm = "puma560";
 
   CLI::App* override_cmd = nullptr;
   std::string override_session, override_from, override_breakpoints;
@@ -240,6 +242,10 @@ std::shared_ptr<WorkflowCommands> AddWorkflowCommands(CLI::App* app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 3));
   c->review->add_flag("--no-video", c->review_no_video, "Skip the replay video (replay.webm)");
+  c->review->add_option("--robot", c->review_robots,
+                        "Also map the task onto these robot hands (bundled names or robot files; comma-separated)")
+      ->delimiter(',');
+  c->review->add_option("--robot-arm", c->review_robot_arm, "Arm for --robot")->capture_default_str();
 
   c->override_cmd = app->add_subcommand(
       "override", "Change breakpoints, grasp labels or grasped objects of a session, re-run what they affect.");
@@ -305,6 +311,10 @@ std::shared_ptr<WorkflowCommands> AddWorkflowCommands(CLI::App* app) {
   c->batch->add_option("--jobs", c->batch_jobs, "Parallel jobs")->capture_default_str()->check(CLI::Range(1, 64));
   c->batch->add_option("--shard", c->batch_shard, "Only shard k of n (k/n, 1-based), for a job array");
   c->batch->add_option("--renderer", c->batch_renderer, "egl (default) or embree")->capture_default_str();
+  c->batch->add_option("--robots", c->batch_robots,
+                       "Map every item onto these robot hands (comma-separated) and compare them in the index")
+      ->delimiter(',');
+  c->batch->add_option("--robot-arm", c->batch_robot_arm, "Arm for --robots")->capture_default_str();
   return c;
 }
 
@@ -333,6 +343,8 @@ int RunWorkflowCommand(const WorkflowCommands& c) {
     options.renderer = render::ParseRendererKind(c.review_renderer);
     options.scale = c.review_scale;
     options.video = !c.review_no_video;
+    options.robots = c.review_robots;
+    options.robot_arm = c.review_robot_arm;
     const ReviewResult r = WriteReviewReport(c.review_session, c.review_out, options);
     std::cout << "wrote " << r.index.string() << " (" << r.images.size() << " images"
               << (r.video_frames > 0 ? ", a " + std::to_string(r.video_frames) + "-frame replay" : std::string()) << ")\n";
@@ -385,6 +397,8 @@ int RunWorkflowCommand(const WorkflowCommands& c) {
     BatchOptions options;
     options.jobs = c.batch_jobs;
     options.renderer = render::ParseRendererKind(c.batch_renderer);
+    options.robots = c.batch_robots;
+    options.robot_arm = c.batch_robot_arm;
     if (!c.batch_shard.empty()) options.shard = ParseShard(c.batch_shard);
     std::vector<std::filesystem::path> inputs(c.batch_inputs.begin(), c.batch_inputs.end());
     const BatchResult r = RunBatch(inputs, c.batch_out, options, &std::cerr);

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/file_util.h"
 #include "io/json_fields.h"
 
 namespace pbd {
@@ -200,6 +201,25 @@ std::string WriteRobotTrajectoryCsv(const RobotCommands& commands) {
     }
     out.push_back('\n');
   }
+  return out;
+}
+
+RobotPlanSummary ReadRobotPlanSummary(const std::filesystem::path& path) {
+  const std::string source = path.string();
+  const nlohmann::json root = ParseJsonDocument(ReadFileBytes(path), source);
+  CheckJsonFormatVersion(root, source, "pbd-robot-plan", 1);
+  const nlohmann::json& robot = RequireJsonField(root, source, "", "robot");
+  RobotPlanSummary out;
+  out.arm = ReadJsonString(RequireJsonField(robot, source, "robot", "arm"), source, "robot.arm");
+  out.hand = ReadJsonString(RequireJsonField(robot, source, "robot", "hand"), source, "robot.hand");
+  const nlohmann::json& feasible = RequireJsonField(robot, source, "robot", "feasible");
+  if (!feasible.is_boolean()) ThrowJsonFieldError(source, "robot.feasible", "true or false", feasible);
+  out.feasible = feasible.get<bool>();
+  out.reason = ReadJsonString(RequireJsonField(robot, source, "robot", "reason"), source, "robot.reason");
+  out.duration_s = ReadJsonNumber(RequireJsonField(robot, source, "robot", "duration_s"), source, "robot.duration_s");
+  const nlohmann::json& trajectory = RequireJsonField(robot, source, "robot", "trajectory");
+  if (!trajectory.is_array()) ThrowJsonFieldError(source, "robot.trajectory", "an array", trajectory);
+  out.states = static_cast<int>(trajectory.size());
   return out;
 }
 

@@ -7,6 +7,7 @@
 // trajectories and the skill calls) goes into the "robot" block when a robot is mapped; else it is
 // null. The same trajectory as CSV: WriteRobotTrajectoryCsv.
 
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,6 +52,20 @@ std::string WriteCommandsJson(const CommandsFile& file);
 /// (their reason, the grasps that were mapped, no trajectory).
 std::string WriteRobotPlanJson(const std::string& arm, const std::string& hand, const RobotPlan& plan,
                                const std::vector<MappedGrasp>& grasps);
+
+/// What a plan.json says in brief (for the batch index).
+struct RobotPlanSummary {
+  std::string arm;
+  std::string hand;
+  bool feasible = false;
+  std::string reason;
+  double duration_s = 0;
+  int states = 0;
+};
+
+/// Reads a `pbd-robot-plan` file written by WriteRobotPlanJson. Throws InputError naming the file
+/// for an unreadable file, invalid JSON, another format or a missing field.
+RobotPlanSummary ReadRobotPlanSummary(const std::filesystem::path& path);
 
 /// The robot trajectory of accepted commands as CSV: a header `t,subtask,phase,frame,<arm joints>,<hand joints>,` then
 /// `qd_<joint>` for every joint; one row per trajectory point; SI units (rad or m, per second for

@@ -284,13 +284,20 @@ namespace pbd {
 
 std::string WriteBatchIndexHtml(const std::string& title, const std::vector<BatchIndexRow>& rows) {
   size_t columns = 0;
-  for (const BatchIndexRow& r : rows) columns = std::max(columns, r.subtasks.size());
+  std::vector<std::string> robots;
+  for (const BatchIndexRow& r : rows) {
+    columns = std::max(columns, r.subtasks.size());
+    for (const auto& [robot, outcome] : r.robots) {
+      if (std::find(robots.begin(), robots.end(), robot) == robots.end()) robots.push_back(robot);
+    }
+  }
   std::ostringstream s;
   s << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" << HtmlEscape(title)
     << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n<header><h1>" << HtmlEscape(title)
     << "</h1></header>\n<main>\n<section><h2>" << rows.size() << " sessions</h2>\n<table class=\"cls\"><thead><tr>"
     << "<th>Session</th><th>Status</th><th>Acceptance</th>";
   for (size_t i = 0; i < columns; ++i) s << "<th>Subtask " << i + 1 << "</th>";
+  for (const std::string& robot : robots) s << "<th>Robot plan: " << HtmlEscape(robot) << "</th>";
   s << "</tr></thead><tbody>\n";
   for (const BatchIndexRow& r : rows) {
     s << "<tr><td>";
@@ -302,6 +309,14 @@ std::string WriteBatchIndexHtml(const std::string& title, const std::vector<Batc
     s << "</td><td" << (r.failed ? " style=\"color:var(--alert)\"" : "") << ">" << HtmlEscape(r.status) << "</td><td>"
       << HtmlEscape(r.acceptance) << "</td>";
     for (size_t i = 0; i < columns; ++i) s << "<td>" << (i < r.subtasks.size() ? HtmlEscape(r.subtasks[i]) : "") << "</td>";
+    for (const std::string& robot : robots) {
+      std::string cell;
+      for (const auto& [name, outcome] : r.robots) {
+        if (name == robot) cell = outcome;
+      }
+      const bool bad = cell.rfind("infeasible", 0) == 0;
+      s << "<td" << (bad ? " style=\"color:var(--warn)\"" : "") << ">" << HtmlEscape(cell) << "</td>";
+    }
     s << "</tr>\n";
   }
   s << "</tbody></table>\n</section>\n</main>\n</body>\n</html>\n";

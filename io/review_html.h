@@ -89,6 +89,9 @@ struct BatchIndexRow {
   bool failed = false;
   std::vector<std::string> subtasks; ///< one cell per subtask, e.g. "cylindrical power {(0)(1)(2345)}"
   std::string acceptance;
+  /// (robot, outcome) per robot planned (`batch --robots`): e.g. ("puma560 + utah_mit_hand",
+  /// "feasible, 7.7 s"); one column per robot, in first-seen order.
+  std::vector<std::pair<std::string, std::string>> robots;
 };
 
 /// The batch index page (deterministic; rows in the given order).

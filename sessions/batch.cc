@@ -1,5 +1,7 @@
 #include "sessions/batch.h"
 
+#include <cstdio>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,6 +15,7 @@
 #include "core/error.h"
 #include "io/assets.h"
 #include "io/content_hash.h"
+#include "io/commands_json.h"
 #include "io/file_util.h"
 #include "io/review_html.h"
 #include "sessions/review.h"
@@ -53,8 +56,11 @@ struct Item {
 std::filesystem::path StatusPath(const Item& item) { return item.dir / "batch_status.txt"; }
 std::filesystem::path StampPath(const Item& item) { return item.dir / "batch_stamp.txt"; }
 
-std::string Stamp(const Item& item) {
-  return CalcContentHash(CalcFileHash(item.input) + "|" + PbdVersion() + "|" + item.input.generic_string());
+std::string Stamp(const Item& item, const BatchOptions& options) {
+  std::string robots = options.robot_arm;
+  for (const std::string& r : options.robots) robots += "," + r;
+  return CalcContentHash(CalcFileHash(item.input) + "|" + PbdVersion() + "|" + item.input.generic_string() +
+                         (options.robots.empty() ? std::string() : "|" + robots));
 }
 
 // Runs one item; returns its status line. Never throws.
@@ -62,7 +68,7 @@ std::string RunItem(const Item& item, const BatchOptions& options) {
   try {
     std::error_code ec;
     std::filesystem::create_directories(item.dir, ec);
-    const std::string stamp = Stamp(item);
+    const std::string stamp = Stamp(item, options);
     if (std::filesystem::exists(item.dir / "report" / "index.html", ec) && std::filesystem::exists(StampPath(item), ec) &&
         ReadFileBytes(StampPath(item)) == stamp) {
       return "up to date";
@@ -83,6 +89,8 @@ std::string RunItem(const Item& item, const BatchOptions& options) {
     }
     ReviewOptions ro;
     ro.renderer = options.renderer;
+    ro.robots = options.robots;
+    ro.robot_arm = options.robot_arm;
     WriteReviewReport(session, item.dir / "report", ro);
     WriteFileAtomic(StampPath(item), stamp);
     std::filesystem::remove(StampPath(item).string() + ".bak", ec);
@@ -115,6 +123,23 @@ BatchIndexRow MakeRow(const Item& item, const std::string& status) {
     for (const SubtaskResult& r : s.results.subtasks) {
       row.subtasks.push_back(GraspLabelName(r.label) + (r.grasp ? " " + r.grasp->best.notation : std::string()) +
                              (r.object.id.empty() ? std::string() : " · " + r.object.id));
+    }
+    // The robot plans the review wrote (report/robot_<hand>/plan.json), in name order.
+    std::vector<std::filesystem::path> plans;
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(item.dir / "report", ec)) {
+      const std::string name = entry.path().filename().string();
+      if (entry.is_directory() && name.rfind("robot_", 0) == 0 && std::filesystem::exists(entry.path() / "plan.json")) {
+        plans.push_back(entry.path() / "plan.json");
+      }
+    }
+    std::sort(plans.begin(), plans.end());
+    for (const std::filesystem::path& p : plans) {
+      const RobotPlanSummary plan = ReadRobotPlanSummary(p);
+      char duration[32];
+      std::snprintf(duration, sizeof duration, "%.1f", plan.duration_s);
+      row.robots.emplace_back(plan.arm + " + " + plan.hand,
+                              plan.feasible ? "feasible, " + std::string(duration) + " s" : "infeasible: " + plan.reason);
     }
   } catch (const std::exception& e) {
     row.failed = true;

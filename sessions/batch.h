@@ -26,6 +26,10 @@ struct BatchOptions {
   int jobs = 1;
   std::optional<Shard> shard;
   render::RendererKind renderer = render::RendererKind::kEgl;
+  /// Robot hands to map every item onto (`--robots`; ReviewOptions::robots): the index gets one
+  /// column per robot with the plan's outcome, comparing grasp-mapping results across robots.
+  std::vector<std::string> robots;
+  std::string robot_arm = "puma560";
 };
 
 struct BatchResult {

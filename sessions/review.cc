@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/units.h"
 #include "core/virtual_finger.h"
+#include "io/commands_json.h"
 #include "io/file_util.h"
 #include "io/review_html.h"
 #include "io/session_json.h"
@@ -23,6 +24,8 @@
 #include "sessions/review_panels.h"
 #include "sessions/scene_builder.h"
 #include "sessions/scene_drawer.h"
+#include "sessions/translation.h"
+#include "sessions/translation_views.h"
 #include "sessions/segment_report.h"
 #include "sessions/workflow.h"
 
@@ -449,6 +452,70 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
                             "The grasp abstraction hierarchy (Kang §5.8, Fig. 40); the recognised branch highlighted.", 1000});
     }
     page.subtasks.push_back(std::move(sec));
+  }
+  // The translator's results per robot (Kang §7): the plan in the summary, the grasps per subtask.
+  // Robot folders of an earlier report go first, so the folder holds exactly these robots.
+  for (const auto& entry : std::filesystem::directory_iterator(out_dir, ec)) {
+    if (entry.is_directory() && entry.path().filename().string().rfind("robot_", 0) == 0) {
+      std::filesystem::remove_all(entry.path(), ec);
+    }
+  }
+  for (const std::string& hand_name : options.robots) {
+    RobotSystemOptions ro;
+    ro.arm = options.robot_arm;
+    ro.hand = hand_name;
+    const std::unique_ptr<RobotSystem> robot = RobotSystem::Load(ro);
+    const TaskTranslation t = TranslateTask(*robot, inputs, r);
+    const std::string folder = "robot_" + robot->hand_name();
+    const TranslationImages images = WriteTranslationImages(*robot, t, inputs, r, out_dir / folder, options.renderer);
+    for (const std::filesystem::path& f : images.files) result.images.push_back(f);
+    std::vector<MappedGrasp> grasps;
+    for (const SubtaskTranslation& st : t.subtasks) grasps.push_back(st.grasp);
+    const std::filesystem::path plan_file = out_dir / folder / "plan.json";
+    WriteFileAtomic(plan_file, WriteRobotPlanJson(t.arm_name, t.hand_name, t.plan, grasps));
+    std::filesystem::remove(out_dir / folder / "plan.json.bak", ec);
+    result.robot_plans.push_back(plan_file);
+    const std::string robot_title = t.arm_name + " + " + t.hand_name;
+    if (t.plan.feasible) {
+      page.summary.push_back({"Robot plan (" + robot_title + ")",
+                              "feasible: " + std::to_string(t.plan.points.size()) + " states, " +
+                                  Fixed(t.plan.duration, 1) + " s of motion, " + std::to_string(t.plan.skills.size()) +
+                                  " skill call(s); hand mounted " + t.mount + (t.arm_placed_automatically ? ", arm placed automatically" : "") +
+                                  " (" + folder + "/plan.json)"});
+    } else {
+      page.summary.push_back({"Robot plan (" + robot_title + ")", "infeasible: " + t.plan.reason});
+      int anchor_subtask = 0;
+      if (t.plan.reason.rfind("subtask ", 0) == 0) anchor_subtask = std::atoi(t.plan.reason.c_str() + 8);
+      page.flags.push_back({ReviewFlagLevel::kWarning, "Robot plan for " + robot_title + " is infeasible: " + t.plan.reason,
+                            anchor_subtask > 0 ? "subtask-" + std::to_string(anchor_subtask) : std::string()});
+    }
+    for (ReviewSubtaskSection& sec : page.subtasks) {
+      for (const SubtaskTranslation& st : t.subtasks) {
+        if (st.subtask != sec.subtask) continue;
+        const MappedGrasp& g = st.grasp;
+        sec.facts.push_back({"Robot grasp (" + t.hand_name + ")",
+                             std::string(RobotGraspKindName(g.kind)) + " grasp" +
+                                 (g.feasible ? ": " + std::to_string(g.contacts.size()) + " contacts, ε = " +
+                                                   Fixed(g.quality.epsilon, 3) + ", penetration " +
+                                                   Fixed(1000 * g.max_penetration, 2) + " mm"
+                                             : " infeasible: " + g.reason)});
+        const std::string file = folder + "/subtask_" + std::to_string(st.subtask) + "_grasp.png";
+        if (std::filesystem::exists(out_dir / file)) {
+          sec.images.push_back({file, "robot grasp",
+                                "The human grasp (left) and the " + t.hand_name + "'s mapped " + RobotGraspKindName(g.kind) +
+                                    " grasp (right; Kang §" + (g.kind == RobotGraspKind::kPower ? "7.7" : "7.8") +
+                                    "), one camera; robot contacts red with their normals.", 640});
+        }
+        const std::string arm_file = folder + "/subtask_" + std::to_string(st.subtask) + "_robot.png";
+        if (std::filesystem::exists(out_dir / arm_file)) {
+          sec.images.push_back({arm_file, "robot at the grasp",
+                                "The " + robot_title + " at this subtask's grasp (Kang §7.5).", 480});
+        }
+      }
+    }
+    if (!images.renderer_note.empty() && drawer.fallback_reason().empty()) {
+      page.flags.push_back({ReviewFlagLevel::kInfo, "Robot views drawn by the Embree fallback: " + images.renderer_note, ""});
+    }
   }
   if (!drawer.fallback_reason().empty()) {
     page.flags.push_back({ReviewFlagLevel::kInfo, "3-D views drawn by the Embree fallback: " + drawer.fallback_reason(), ""});

@@ -23,6 +23,11 @@ struct ReviewOptions {
   /// at `video_fps`, in real time, from one fixed camera framing the whole task.
   bool video = true;
   double video_fps = 15;
+  /// Robot hands (bundled names or robot files) to map the task onto, each on `robot_arm`
+  /// (Kang §7; docs/translator.md): per robot the page summarises the plan, each subtask shows
+  /// the human grasp beside the robot's, and robot_<hand>/ holds plan.json and the views.
+  std::vector<std::string> robots;
+  std::string robot_arm = "puma560";
 };
 
 struct ReviewResult {
@@ -31,6 +36,8 @@ struct ReviewResult {
   std::filesystem::path video;                 ///< replay.webm, when written
   int video_frames = 0;
   bool stale = false;                          ///< the session's results do not match its inputs
+  /// Per robot of ReviewOptions::robots, in order: its folder's plan.json.
+  std::vector<std::filesystem::path> robot_plans;
 };
 
 /// Writes the report of the session at `session_path` into `out_dir` (created; existing report

@@ -1,12 +1,16 @@
 #include "sessions/translation.h"
 
 #include <filesystem>
+#include <sstream>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "core/robot_collision.h"
+#include "io/commands_json.h"
+#include "sessions/batch.h"
+#include "sessions/review.h"
 #include "sessions/workflow.h"
 #include "tests/test_support.h"
 
@@ -87,7 +91,9 @@ TEST(RobotSystemTest, HumanToRobotHandPutsThePivotOnThePalm) {
 class TranslationTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = testing::MakeTempDir("translation");
+    // One folder per test: ctest runs them in parallel.
+    dir_ = testing::MakeTempDir(std::string("translation_") +
+                                ::testing::UnitTest::GetInstance()->current_test_info()->name());
     session_ = dir_ / "pick.session.json";
     std::filesystem::copy_file(testing::AssetDir() / "recordings/pick_and_place_cylinder.json",
                                dir_ / "pick_and_place_cylinder.json");
@@ -194,6 +200,64 @@ TEST_F(TranslationTest, EmitWithAHandIsGatedByAcceptance) {
     EXPECT_THAT(e.what(), HasSubstr("not emitted"));
     EXPECT_THAT(e.what(), ::testing::Not(HasSubstr("robot plan")));  // the acceptance gate comes first
   }
+}
+
+TEST_F(TranslationTest, ReviewWithRobotsShowsThePlanAndTheGrasps) {
+  ReviewOptions options;
+  options.video = false;
+  options.robots = {"utah_mit_hand", "parallel_jaw_gripper"};
+  const ReviewResult r = WriteReviewReport(session_, dir_ / "report", options);
+  ASSERT_EQ(r.robot_plans.size(), 2u);
+  const RobotPlanSummary utah = ReadRobotPlanSummary(r.robot_plans[0]);
+  EXPECT_EQ(utah.arm, "puma560");
+  EXPECT_EQ(utah.hand, "utah_mit_hand");
+  EXPECT_TRUE(utah.feasible) << utah.reason;
+  EXPECT_GT(utah.states, 100);
+  const RobotPlanSummary gripper = ReadRobotPlanSummary(r.robot_plans[1]);
+  EXPECT_FALSE(gripper.feasible);
+  EXPECT_THAT(gripper.reason, StartsWith("subtask 1: grasp mapping infeasible: "));
+  const std::string html = testing::ReadFile(r.index);
+  EXPECT_THAT(html, HasSubstr("Robot plan (puma560 + utah_mit_hand)"));
+  EXPECT_THAT(html, HasSubstr("Robot grasp (utah_mit_hand)"));
+  EXPECT_THAT(html, HasSubstr("robot_utah_mit_hand/subtask_1_grasp.png"));
+  EXPECT_THAT(html, HasSubstr("Robot plan for puma560 + parallel_jaw_gripper is infeasible"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "report/robot_utah_mit_hand/subtask_1_robot.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "report/robot_parallel_jaw_gripper/subtask_1_robot.png"));
+}
+
+TEST_F(TranslationTest, BatchWithRobotsComparesThemInTheIndex) {
+  // The session as an input (reviewed as is); two robots side by side in the index.
+  BatchOptions options;
+  options.robots = {"utah_mit_hand", "parallel_jaw_gripper"};
+  std::ostringstream progress;
+  const BatchResult r = RunBatch({session_}, dir_ / "batch", options, &progress);
+  EXPECT_EQ(r.failed, 0) << progress.str();
+  const std::string index = testing::ReadFile(r.index);
+  EXPECT_THAT(index, HasSubstr("<th>Robot plan: puma560 + utah_mit_hand</th>"));
+  EXPECT_THAT(index, HasSubstr("<th>Robot plan: puma560 + parallel_jaw_gripper</th>"));
+  EXPECT_THAT(index, HasSubstr(">feasible, "));
+  EXPECT_THAT(index, HasSubstr(">infeasible: subtask 1: grasp mapping infeasible: "));
+  // Resuming with other robots redoes the item (the robots are part of its stamp).
+  options.robots = {"utah_mit_hand"};
+  const BatchResult again = RunBatch({session_}, dir_ / "batch", options, &progress);
+  EXPECT_EQ(again.skipped, 0);
+  EXPECT_EQ(again.done, 1);
+  const std::string index2 = testing::ReadFile(again.index);
+  EXPECT_THAT(index2, HasSubstr("<th>Robot plan: puma560 + utah_mit_hand</th>"));
+  EXPECT_THAT(index2, ::testing::Not(HasSubstr("parallel_jaw_gripper")));
+}
+
+TEST(RobotPlanSummaryTest, BadFilesAreClearErrors) {
+  const std::filesystem::path dir = testing::MakeTempDir("robot_plan_summary");
+  testing::WriteFile(dir / "a.json", "{\"format\": \"pbd-commands\", \"version\": 1}");
+  try {
+    ReadRobotPlanSummary(dir / "a.json");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("a.json: field 'format': expected \"pbd-robot-plan\""));
+  }
+  testing::WriteFile(dir / "b.json", "{\"format\": \"pbd-robot-plan\", \"version\": 1, \"robot\": {}}");
+  EXPECT_THROW(ReadRobotPlanSummary(dir / "b.json"), InputError);
 }
 
 }  // namespace
