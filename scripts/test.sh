@@ -15,7 +15,10 @@ export LP_NUM_THREADS=${LP_NUM_THREADS:-0}
 jobs=$(nproc)
 if [ "${1:-}" = "--sanitize" ]; then
   "$root/scripts/build.sh" asan
-  ctest --test-dir "$root/build/asan" -j "$jobs" --output-on-failure -LE fuzz
+  # A test that fails is run once more: clang 14's LeakSanitizer tracer still crashes now and then
+  # at the exit of a GL process even single-threaded (google/sanitizers#1353, docs/building.md); a
+  # real finding fails both times.
+  ctest --test-dir "$root/build/asan" -j "$jobs" --output-on-failure -LE fuzz --repeat until-pass:2
   exit 0
 fi
 "$root/scripts/build.sh" release

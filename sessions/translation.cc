@@ -220,7 +220,10 @@ class SceneClearance {
   }
 
  private:
-  static constexpr double kNear = 0.03;  // m: exact distances only where the bounds come this close
+  // m: exact distances only where the bounds come this close. The bound is a lower bound of the
+  // distance, so 0 decides every collision exactly; the clearance reported above 0 is then a lower
+  // bound (docs/translator.md "Collision checking").
+  static constexpr double kNear = 0.0;
   static constexpr double kTableContactAllowance = 0.002;  // m: a finger may touch the table
 
   double PlaneClearance(const LinkCollisionShapes& link) const {
@@ -242,12 +245,16 @@ class SceneClearance {
     const Eigen::Isometry3d X_OW = X_WO.inverse();
     double lowest = std::numeric_limits<double>::infinity();
     for (const FingerSegment& s : link.segments) {
-      // The segment's distance to the box is at least the nearer end's minus the segment's length.
+      // The segment cut into pieces ≤ 1 cm: each piece is within half its length of its midpoint.
       const Eigen::Vector3d a = X_OW * s.p_A;
       const Eigen::Vector3d b = X_OW * s.p_B;
-      const double len = (b - a).norm();
       const double r = std::max(s.radius_a, s.radius_b);
-      lowest = std::min(lowest, std::min(object.CalcBoundsDistance(a), object.CalcBoundsDistance(b)) - len - r);
+      const int pieces = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.01)));
+      const double half = 0.5 * (b - a).norm() / pieces;
+      for (int k = 0; k < pieces; ++k) {
+        const Eigen::Vector3d mid = a + ((k + 0.5) / pieces) * (b - a);
+        lowest = std::min(lowest, object.CalcBoundsDistance(mid) - half - r);
+      }
     }
     for (const ConvexPolyhedron& p : link.polyhedra) {
       for (const Eigen::Vector3d& v : p.vertices) {
@@ -542,9 +549,12 @@ TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& in
     for (int a = 0; a < 12; ++a) {
       const double azimuth = a * M_PI / 6.0;
       for (double distance : {0.45, 0.30, 0.60}) {
-        for (double up : {0.30, 0.15, 0.45}) {
+        for (double up : {0.30, 0.45, 0.60}) {
+          // Heights above the table (the shoulder clear of it), else above the grasps' centre.
+          const double z = (std::isfinite(table_z) ? table_z : centre.z()) + up;
           Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-          X.translation() = centre + Eigen::Vector3d(distance * std::cos(azimuth), distance * std::sin(azimuth), up);
+          X.translation() = Eigen::Vector3d(centre.x() + distance * std::cos(azimuth),
+                                            centre.y() + distance * std::sin(azimuth), z);
           X.linear() = Eigen::AngleAxisd(azimuth + M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();  // facing the centre
           bases.push_back(X);
         }
@@ -564,6 +574,7 @@ TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& in
   std::vector<Candidate> candidates;
   int reaching = 0, base_clear = 0, clear = 0;
   std::string first_collision;
+  double best_failure = -std::numeric_limits<double>::infinity();
   for (int mount = 0; mount < static_cast<int>(robot.mounts().size()); ++mount) {
   for (const Eigen::Isometry3d& X_WA : bases) {
     const ArmHandSystem system = robot.MakeArmHandSystem(X_WA, mount);
@@ -605,21 +616,27 @@ TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& in
     SceneClearance check(robot, system, demo, inputs, table_z);
     if (check.BaseClearance() <= 0.0) continue;
     ++base_clear;
+    // The candidate whose worst key state is the least bad names the obstacle in the reason.
+    double worst = std::numeric_limits<double>::infinity();
+    std::string worst_what;
     for (const KeyState& k : keys) {
       check.SetHeld(check.IndexOf(k.subtask->object_id));
       const Eigen::VectorXd& q_hand = k.holding ? k.subtask->grasp.q : k.subtask->q_hand_open;
       std::string what;
       const double c = check(k.q_arm, q_hand, k.frame, k.holding, &what);
-      if (c < params.plan.min_clearance) {
-        if (ok && first_collision.empty()) {
-          char mm[32];
-          std::snprintf(mm, sizeof mm, "%.1f", c * 1000.0);
-          first_collision = "e.g. at the " + std::string(k.holding ? "grasp" : "approach start") + " of subtask " +
-                            std::to_string(k.subtask->subtask) + " (frame " + std::to_string(k.frame) + "), " + what +
-                            ": " + mm + " mm";
-        }
-        ok = false;
+      if (c < worst) {
+        worst = c;
+        char mm[32];
+        std::snprintf(mm, sizeof mm, "%.1f", c * 1000.0);
+        worst_what = "at the " + std::string(k.holding ? "grasp" : "approach start") + " of subtask " +
+                     std::to_string(k.subtask->subtask) + " (frame " + std::to_string(k.frame) + "), " + what + ": " +
+                     mm + " mm";
       }
+      if (c < params.plan.min_clearance) ok = false;
+    }
+    if (!ok && worst > best_failure) {
+      best_failure = worst;
+      first_collision = "the best candidate, " + worst_what;
     }
     if (!ok) continue;
     ++clear;
