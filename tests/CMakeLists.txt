@@ -16,8 +16,16 @@ function(pbd_layer_tests layer)
     PBD_SHARED_DATA_DIR="${PBD_SHARED_DATA_DIR}"
     PBD_BINARY_DIR="${PROJECT_BINARY_DIR}"
     PBD_EXE="$<TARGET_FILE:pbd>")
+  set(_extra)
+  if(PBD_SANITIZE AND layer STREQUAL "render")
+    # clang 14's LeakSanitizer tracer crashes at the exit of the render suite's GL processes
+    # (google/sanitizers#1353; deterministic for PanelsGoldenTest.ReviewScreen since the core
+    # library links NLopt and Qhull): ASan and UBSan stay on, leak checks stay with the other suites,
+    # which render too (docs/building.md).
+    set(_extra ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=set:detect_leaks=0:abort_on_error=1")
+  endif()
   gtest_discover_tests(${_exe} DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS ${layer} ENVIRONMENT "PBD_TEST_TMP=${PROJECT_BINARY_DIR}/test_tmp")
+    PROPERTIES LABELS ${layer} ENVIRONMENT "PBD_TEST_TMP=${PROJECT_BINARY_DIR}/test_tmp" ${_extra})
 endfunction()
 
 pbd_layer_tests(core pbd_core)
