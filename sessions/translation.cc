@@ -85,7 +85,6 @@ struct ObjectData {
   const CollisionObject* collision = nullptr;
   std::vector<OrientedPoint> points_O;
   Eigen::Vector3d p_O_centre = Eigen::Vector3d::Zero();
-  double radius = 0;
 };
 
 // The table top (W z, m): the lowest corner of any object model's bounds over the recording
@@ -417,7 +416,6 @@ TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& in
     d.points_O = CalcOrientedSurfacePoints(*d.mesh, sampling);
     const MeshBounds b = CalcMeshBounds(*d.mesh);
     d.p_O_centre = 0.5 * (b.min + b.max);
-    d.radius = CalcObjectRadius(*d.mesh, d.p_O_centre);
     return objects.emplace(i, std::move(d)).first->second;
   };
   const Eigen::Isometry3d X_HB = CalcHumanToRobotHand(inputs.hand, robot.hand());
