@@ -118,6 +118,10 @@ std::vector<Wrench> CalcContactWrenches(const std::vector<WrenchContact>& contac
   if (!std::isfinite(object_radius) || object_radius <= 0.0) {
     throw InputError("grasp quality: object radius: expected a finite number > 0 m, got " + FormatNumber(object_radius));
   }
+  if (!std::isfinite(params.torsional_friction) || params.torsional_friction < 0.0) {
+    throw InputError("grasp quality: torsional_friction: expected a finite number >= 0 m, got " +
+                     FormatNumber(params.torsional_friction));
+  }
   std::vector<Wrench> wrenches;
   const int edges = params.friction > 0.0 ? params.cone_edges : 1;
   wrenches.reserve(contacts.size() * static_cast<std::size_t>(edges));
@@ -141,8 +145,23 @@ std::vector<Wrench> CalcContactWrenches(const std::vector<WrenchContact>& contac
       w.tail<3>() = r.cross(f) / object_radius;
       wrenches.push_back(w);
     }
+    if (params.torsional_friction > 0.0) {
+      // Soft finger: the normal force with the largest torsional moment either way.
+      for (double sign : {1.0, -1.0}) {
+        Wrench w;
+        w.head<3>() = -contact.n_W;
+        w.tail<3>() = (r.cross(-contact.n_W) + sign * params.torsional_friction * contact.n_W) / object_radius;
+        wrenches.push_back(w);
+      }
+    }
   }
   return wrenches;
+}
+
+double SoftFingerTorsion(double friction, double patch_radius) {
+  PBD_DEMAND(std::isfinite(friction) && friction >= 0.0 && std::isfinite(patch_radius) && patch_radius >= 0.0);
+  // Johnson 1985 §5.7: the full-slip torsional moment of a Hertzian contact, (3π/16) μ a N.
+  return 3.0 * kPi / 16.0 * friction * patch_radius;
 }
 
 WrenchSpaceQuality CalcFerrariCannyEpsilon(const std::vector<Wrench>& wrenches) {

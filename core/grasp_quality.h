@@ -65,12 +65,23 @@ struct WrenchContact {
 struct WrenchSpaceParams {
   double friction = 0.5;   ///< Coulomb coefficient μ (≥ 0; 0 frictionless: one wrench per contact)
   int cone_edges = 8;      ///< edges of the linearised friction cone (≥ 3)
+  /// Soft-finger contacts: the largest torsional friction moment about the normal per unit normal
+  /// force, γ (m, ≥ 0; 0: hard-finger point contacts). SoftFingerTorsion gives it for a pad.
+  double torsional_friction = 0.0;
 };
 
-/// Hard-finger point contacts with Coulomb friction (Ferrari–Canny): per contact and cone edge k the
-/// force f = −n + μ(cos φ_k t1 + sin φ_k t2), φ_k = 2πk/edges (unit normal component), and the
-/// wrench (f, (p − p_W_centre) × f / ρ). ρ > 0 (the object's radius). Throws InputError for
-/// μ < 0 or non-finite, edges < 3, ρ ≤ 0 or non-finite, a non-unit normal.
+/// γ of a soft fingertip pressing a contact patch of radius `patch_radius` (m) with a Hertzian
+/// pressure distribution: (3π/16) μ a (Johnson, Contact Mechanics, 1985, §5.7; the soft-finger
+/// model of Salisbury 1982 and Howe & Cutkosky 1996). PBD_DEMAND: μ, a finite and ≥ 0.
+double SoftFingerTorsion(double friction, double patch_radius);
+
+/// Point contacts with Coulomb friction (Ferrari–Canny): per contact and cone edge k the force
+/// f = −n + μ(cos φ_k t1 + sin φ_k t2), φ_k = 2πk/edges (unit normal component), and the wrench
+/// (f, (p − p_W_centre) × f / ρ). Soft fingers (γ > 0) add, per contact, the two pure-normal-force
+/// wrenches with the extreme torsional moments, (−n, ((p − c) × (−n) ± γ n) / ρ): with the cone
+/// edges they span the linearised soft-contact set |f_t|/μ + |τ_n|/γ ≤ f_n. ρ > 0 (the object's
+/// radius). Throws InputError for μ < 0 or non-finite, edges < 3, γ < 0 or non-finite, ρ ≤ 0 or
+/// non-finite, a non-unit normal.
 std::vector<Wrench> CalcContactWrenches(const std::vector<WrenchContact>& contacts, const Eigen::Vector3d& p_W_centre,
                                         double object_radius, const WrenchSpaceParams& params = {});
 
@@ -99,7 +110,10 @@ WrenchSpaceQuality CalcFerrariCannyEpsilon(const std::vector<Wrench>& wrenches);
 double CalcObjectRadius(const TriangleMesh& mesh, const Eigen::Vector3d& p_centre);
 
 struct GraspQualityParams {
-  WrenchSpaceParams wrench;
+  /// μ 0.5, 8 cone edges; soft fingers pressing a 5 mm patch (γ = SoftFingerTorsion(0.5, 0.005)
+  /// ≈ 1.5 mm): robot fingertips and jaws are padded, and two hard point contacts can never resist
+  /// a torque about the line through them (docs/translator.md "Grasp quality").
+  WrenchSpaceParams wrench{0.5, 8, 3.0 * 3.14159265358979323846 / 16.0 * 0.5 * 0.005};
   double normal_weight = 1.0;    ///< Kang §7.8.3: w_i along the contact normals
   double tangent_weight = 10.0;  ///< Kang §7.8.3: w_j along the tangents
 };

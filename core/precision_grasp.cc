@@ -304,25 +304,61 @@ RobotContactEstimate EstimateRobotContacts(const RobotModel& hand, const Functio
 
   // Kang §7.8.2 step 3: the hypothesised robot contacts, VF by VF.
   const HandGeometry geometry = CalcHandGeometry(hand);
-  std::vector<bool> used(decl.fingers.size(), false);
-  for (int k : order) {
-    const VirtualFingerAssignment& vf = vfs[static_cast<std::size_t>(k)];
-    std::vector<int> robot;
-    for (int f : vf.robot_fingers) {
-      PBD_DEMAND(f >= 0 && f < static_cast<int>(decl.fingers.size()));
-      if (!used[static_cast<std::size_t>(f)]) {
-        used[static_cast<std::size_t>(f)] = true;
-        robot.push_back(f);
+  // Which robot fingers play each VF: the functional mapping's (a finger listed by two VFs used
+  // once, its first VF). The fingers of the non-primary VFs then go round again in the order of
+  // their tips along the pivot's y — the human index → little direction of a right hand — the VFs
+  // taking them in the order of their lowest human finger, each as many as the mapping gave it: the
+  // hand's physical finger order, not its finger names, follows the human's (docs/translator.md).
+  std::vector<std::vector<int>> robot_of(vfs.size());
+  // A VF whose robot fingers all play an earlier VF (fewer robot fingers than VFs: the gripper's
+  // jaw for both of a disc grasp's finger VFs) lends that VF its human fingers: the shared robot
+  // finger goes where all of them touch.
+  std::vector<std::vector<int>> human_of(vfs.size());
+  for (std::size_t k = 0; k < vfs.size(); ++k) human_of[k] = vfs[k].human_fingers;
+  {
+    std::vector<int> first_vf(decl.fingers.size(), -1);
+    for (int k : order) {
+      for (int f : vfs[static_cast<std::size_t>(k)].robot_fingers) {
+        PBD_DEMAND(f >= 0 && f < static_cast<int>(decl.fingers.size()));
+        if (first_vf[static_cast<std::size_t>(f)] < 0) {
+          first_vf[static_cast<std::size_t>(f)] = k;
+          robot_of[static_cast<std::size_t>(k)].push_back(f);
+        }
+      }
+      const std::vector<int>& listed = vfs[static_cast<std::size_t>(k)].robot_fingers;
+      if (robot_of[static_cast<std::size_t>(k)].empty() && !listed.empty() && k != primary) {
+        const int host = first_vf[static_cast<std::size_t>(listed.front())];
+        if (host != primary) {
+          std::vector<int>& h = human_of[static_cast<std::size_t>(host)];
+          h.insert(h.end(), vfs[static_cast<std::size_t>(k)].human_fingers.begin(), vfs[static_cast<std::size_t>(k)].human_fingers.end());
+        }
       }
     }
-    if (robot.empty()) continue;
-    // Robot fingers placed along the line in the order of their tips along the pivot's y (the
-    // human index → little direction of a right hand, docs/translator.md).
-    std::stable_sort(robot.begin(), robot.end(), [&](int a, int b) {
+    auto by_pivot_y = [&](int a, int b) {
       return geometry.p_PT[static_cast<std::size_t>(a)].y() < geometry.p_PT[static_cast<std::size_t>(b)].y();
-    });
+    };
+    std::vector<int> secondary_vfs(order.begin() + 1, order.end());
+    auto lowest_human = [&](int k) {
+      const std::vector<int>& h = vfs[static_cast<std::size_t>(k)].human_fingers;
+      return h.empty() ? std::numeric_limits<int>::max() : *std::min_element(h.begin(), h.end());
+    };
+    std::stable_sort(secondary_vfs.begin(), secondary_vfs.end(),
+                     [&](int a, int b) { return lowest_human(a) < lowest_human(b); });
+    std::vector<int> pool;
+    for (int k : secondary_vfs) pool.insert(pool.end(), robot_of[static_cast<std::size_t>(k)].begin(), robot_of[static_cast<std::size_t>(k)].end());
+    std::stable_sort(pool.begin(), pool.end(), by_pivot_y);
+    std::size_t next = 0;
+    for (int k : secondary_vfs) {
+      for (int& f : robot_of[static_cast<std::size_t>(k)]) f = pool[next++];
+      std::stable_sort(robot_of[static_cast<std::size_t>(k)].begin(), robot_of[static_cast<std::size_t>(k)].end(), by_pivot_y);
+    }
+    std::stable_sort(robot_of[static_cast<std::size_t>(primary)].begin(), robot_of[static_cast<std::size_t>(primary)].end(), by_pivot_y);
+  }
+  for (int k : order) {
+    const std::vector<int>& robot = robot_of[static_cast<std::size_t>(k)];
+    if (robot.empty()) continue;
     std::vector<Eigen::Vector3d> human;
-    for (int f : vf.human_fingers) {
+    for (int f : human_of[static_cast<std::size_t>(k)]) {
       auto it = tip_of_finger.find(f);
       if (it != tip_of_finger.end()) human.push_back(it->second.p_WQ);
     }
@@ -365,6 +401,7 @@ RobotContactEstimate EstimateRobotContacts(const RobotModel& hand, const Functio
     }
     for (int i = 0; i < count; ++i) {
       estimate.fingers.push_back(robot[static_cast<std::size_t>(i)]);
+      estimate.finger_vfs.push_back(k);
       estimate.hypotheses_W.push_back(hypotheses[static_cast<std::size_t>(i)]);
     }
     if (k == primary) estimate.primary_count = count;
@@ -709,6 +746,37 @@ PrecisionGraspResult CalcPrecisionGrasp(const RobotModel& hand, const Functional
   result.estimate = EstimateRobotContacts(hand, mapping, human_contacts_W, points_O, X_WO, params);
   const RobotContactEstimate& estimate = result.estimate;
   if (!estimate.failure.empty()) return infeasible(estimate.failure);
+  // The mapping as played: the robot fingers the estimate dealt to each VF (physical order).
+  for (std::size_t k = 0; k < grasp.functional.assignments.size(); ++k) {
+    VirtualFingerAssignment& a = grasp.functional.assignments[k];
+    if (a.palm) continue;
+    std::vector<int> played;
+    for (std::size_t i = 0; i < estimate.fingers.size(); ++i) {
+      if (estimate.finger_vfs[i] == static_cast<int>(k)) played.push_back(estimate.fingers[i]);
+    }
+    std::vector<int> named = a.robot_fingers, sorted = played;
+    std::sort(named.begin(), named.end());
+    std::sort(sorted.begin(), sorted.end());
+    if (!played.empty() && named != sorted) {
+      auto names = [&](const std::vector<int>& fingers) {
+        std::string out;
+        for (int f : fingers) {
+          if (!out.empty()) out += ", ";
+          out += decl.fingers[static_cast<std::size_t>(f)].name;
+        }
+        return out;
+      };
+      std::string note = "VF ";
+      note += std::to_string(k);
+      note += " played by ";
+      note += names(played);
+      note += " (the mapping named ";
+      note += names(a.robot_fingers);
+      note += "): the robot fingers follow the human finger order";
+      grasp.functional.notes.push_back(note);
+      a.robot_fingers = played;
+    }
+  }
   if (estimate.fingers.size() < 2) return infeasible("a fingertip precision grasp needs at least 2 contact fingers");
   if (estimate.primary_count == 0 || estimate.primary_count >= static_cast<int>(estimate.fingers.size())) {
     return infeasible("a fingertip precision grasp needs the primary and another virtual finger");

@@ -107,8 +107,12 @@ struct RobotContactEstimate {
   /// The contact fingers (indices into the hand's fingers): the primary VF's first, then the
   /// other VFs' in mapping order, each VF's robot fingers in the order of their mid-posture tips
   /// along the pivot frame's y (matched to the VF's line from its lowest- to its highest-numbered
-  /// human finger); a finger listed in two VFs is used once (its first VF).
+  /// human finger); a finger listed in two VFs is used once (its first VF). The non-primary VFs'
+  /// fingers are those the mapping gave them, dealt again in the order of their tips along the
+  /// pivot's y to the VFs in the order of their lowest human finger (each VF keeps its count): the
+  /// physical finger order follows the human's index → little order whatever the fingers' names.
   std::vector<int> fingers;
+  std::vector<int> finger_vfs;                ///< the VF (index into the mapping) each finger plays
   std::vector<Eigen::Vector3d> hypotheses_W;  ///< step 3: hypothesised points, one per finger
   std::vector<int> point_indices;             ///< step 4: chosen surface points (into the points given)
   std::vector<Eigen::Vector3d> p_W;           ///< their positions in W

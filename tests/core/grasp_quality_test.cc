@@ -1,6 +1,7 @@
 #include "core/grasp_quality.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gmock/gmock.h>
@@ -254,7 +255,7 @@ TEST(GraspQualityTest, ThreeContactsAt120DegreesWithFrictionHaveForceClosure) {
 
 TEST(GraspQualityTest, TwoAntipodalHardFingerContactsCannotResistTorqueAboutTheirAxis) {
   // Point contacts with friction at ±x: every wrench has zero torque about x, so the set spans
-  // 5 of 6 dimensions and ε = 0 however large μ is (a soft-finger model would be needed).
+  // 5 of 6 dimensions and ε = 0 however large μ is (soft fingers, below, resist it).
   const std::vector<WrenchContact> contacts = {SphereContact(Eigen::Vector3d::UnitX()),
                                                SphereContact(-Eigen::Vector3d::UnitX())};
   WrenchSpaceParams params;
@@ -271,6 +272,35 @@ TEST(GraspQualityTest, TwoAntipodalHardFingerContactsCannotResistTorqueAboutThei
   const std::vector<Wrench> w3 = CalcContactWrenches(three, Eigen::Vector3d::Zero(), 1.0, params);
   const WrenchSpaceQuality q3 = CalcFerrariCannyEpsilon(w3);
   ExpectEpsilonIsInscribedRadius(w3, q3);
+}
+
+TEST(GraspQualityTest, TwoAntipodalSoftFingerContactsHaveForceClosure) {
+  // The same pair as soft fingers (γ > 0): the two extreme-torsion wrenches per contact carry a
+  // torque ±γ about x, so the set spans 6 dimensions and the origin is inside.
+  EXPECT_NEAR(SoftFingerTorsion(0.5, 0.005), 3.0 * kPi / 16.0 * 0.5 * 0.005, 1e-15);  // ≈ 1.47 mm
+  const std::vector<WrenchContact> contacts = {SphereContact(Eigen::Vector3d::UnitX()),
+                                               SphereContact(-Eigen::Vector3d::UnitX())};
+  WrenchSpaceParams params;
+  params.friction = 1.0;
+  params.torsional_friction = 0.2;
+  const std::vector<Wrench> w = CalcContactWrenches(contacts, Eigen::Vector3d::Zero(), 1.0, params);
+  ASSERT_EQ(w.size(), 2u * (8u + 2u));
+  // Contact at +x: normal force −x with torques ±0.2 about x (ρ = 1), no other moment.
+  const Wrench& soft = w[8];
+  EXPECT_NEAR((soft.head<3>() - Eigen::Vector3d(-1, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((soft.tail<3>() - Eigen::Vector3d(0.2, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((w[9].tail<3>() - Eigen::Vector3d(-0.2, 0, 0)).norm(), 0.0, 1e-12);
+  const WrenchSpaceQuality q = CalcFerrariCannyEpsilon(w);
+  EXPECT_TRUE(q.force_closure) << q.note;
+  ExpectEpsilonIsInscribedRadius(w, q);
+  // ε grows with γ (more torsion to spend) and is capped by the force directions.
+  params.torsional_friction = 0.4;
+  const WrenchSpaceQuality q2 = CalcFerrariCannyEpsilon(CalcContactWrenches(contacts, Eigen::Vector3d::Zero(), 1.0, params));
+  EXPECT_GT(q2.epsilon, q.epsilon);
+  params.torsional_friction = -0.1;
+  EXPECT_THROW(CalcContactWrenches(contacts, Eigen::Vector3d::Zero(), 1.0, params), InputError);
+  params.torsional_friction = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(CalcContactWrenches(contacts, Eigen::Vector3d::Zero(), 1.0, params), InputError);
 }
 
 TEST(GraspQualityTest, ContactsAllOnOneSideHaveNoForceClosure) {

@@ -1,7 +1,9 @@
 // Kang §7.8 on the bundled hands (assets/robots): the fingertip precision grasp of Fig. 78 (thumb
-// against index + middle on a block) for the Utah/MIT and Salisbury layouts, and the Chapter 8 peg
-// (Fig. 89, the five-fingered prismatic grasp {(1)(2345)}) for the Utah/MIT hand.
+// against index + middle on a block) for the Utah/MIT and Salisbury layouts, and the Chapter 8
+// grasps of §8.5 — the peg's five-fingered prismatic grasp (Fig. 89) and the receptacle's
+// four-fingered disc grasp (Fig. 88) — for both hands and the gripper.
 #include <cmath>
+#include <set>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -11,6 +13,7 @@
 #include "core/precision_grasp.h"
 #include "core/primitive_shapes.h"
 #include "core/robot_collision.h"
+#include "core/units.h"
 #include "io/robot_description.h"
 #include "tests/core/contact_support.h"
 #include "tests/test_support.h"
@@ -122,24 +125,69 @@ TEST(PrecisionGraspMappingTest, SalisburyFingertipPrecisionGraspOfABlock) {
   ExpectAcceptableGrasp(hand, scene, r, 3);
 }
 
-TEST(PrecisionGraspMappingTest, UtahMitPegOfChapter8) {
-  // Fig. 89: the peg (Ø 2.5 cm, 9 cm) upright, the thumb on one side, the four fingers spread along
-  // its axis on the other (the hand approaches from the side).
-  const RobotModel hand = LoadRobot(testing::AssetDir() / "robots" / "utah_mit_hand.robot.json");
-  const Scene scene = MakeScene(MakePeg(), ObjectPose());
+// Fig. 89: the peg (Ø 2.5 cm, 9 cm) upright, the thumb on one side, the four fingers spread along
+// its axis on the other (the hand approaches from the side): the five-fingered prismatic grasp
+// {(1)(2345)} of §8.5.
+std::vector<ContactPoint> PegPrismatic(const Scene& s) {
   const double r = 0.0125;
-  const Eigen::Matrix3d R = scene.X_WO.linear();
-  std::vector<ContactPoint> human = {HumanTip(1, scene.X_WO * Eigen::Vector3d(-r, 0, 0.045), R * Eigen::Vector3d(-1, 0, 0))};
+  const Eigen::Matrix3d R = s.X_WO.linear();
+  std::vector<ContactPoint> human = {HumanTip(1, s.X_WO * Eigen::Vector3d(-r, 0, 0.045), R * Eigen::Vector3d(-1, 0, 0))};
   for (int f = 2; f <= 5; ++f) {
     const double a = 0.15 * (f - 3.5);
     const Eigen::Vector3d n(std::cos(a), std::sin(a), 0);
-    human.push_back(HumanTip(f, scene.X_WO * (Eigen::Vector3d(0, 0, 0.075 - 0.018 * (f - 2)) + r * n), R * n));
+    human.push_back(HumanTip(f, s.X_WO * (Eigen::Vector3d(0, 0, 0.075 - 0.018 * (f - 2)) + r * n), R * n));
   }
-  const FunctionalMapping mapping = MapGrasp(hand, {{1}, {2, 3, 4, 5}});
-  const PrecisionGraspResult result = CalcPrecisionGrasp(hand, mapping, human, scene.object, scene.points, scene.X_WO,
-                                                         Eigen::Vector3d(0, 0, 0.045));
-  ExpectAcceptableGrasp(hand, scene, result, 4);
+  return human;
 }
+
+// Fig. 88: the receptacle (Ø 8 cm, 4 cm tall) from above, the four-fingered disc grasp of §8.5 —
+// thumb, index, middle and ring fingertips round its rim 1 cm below the top, {(1)(2)(34)} (the
+// printout's {(0)(1)(23)} in 0-based fingers); the little finger off the object.
+std::vector<ContactPoint> ReceptacleDisc(const Scene& s) {
+  const double r = 0.04, z = 0.03;
+  const Eigen::Matrix3d R = s.X_WO.linear();
+  const double angles[4] = {kPi, DegToRad(55), 0.0, DegToRad(-55)};  // thumb, index, middle, ring
+  std::vector<ContactPoint> human;
+  for (int f = 1; f <= 4; ++f) {
+    const double a = angles[f - 1];
+    const Eigen::Vector3d n(std::cos(a), std::sin(a), 0);
+    human.push_back(HumanTip(f, s.X_WO * (Eigen::Vector3d(0, 0, z) + r * n), R * n));
+  }
+  return human;
+}
+
+PrecisionGraspResult MapChapter8(const RobotModel& hand, const Scene& scene, const std::vector<ContactPoint>& human,
+                                 const std::vector<std::vector<int>>& vfs, const Eigen::Vector3d& p_O_centre) {
+  return CalcPrecisionGrasp(hand, MapGrasp(hand, vfs), human, scene.object, scene.points, scene.X_WO, p_O_centre);
+}
+
+std::size_t ContactFingers(const RobotModel& hand, const std::vector<std::vector<int>>& vfs) {
+  const FunctionalMapping mapping = MapGrasp(hand, vfs);
+  std::set<int> fingers;
+  for (const VirtualFingerAssignment& a : mapping.assignments) fingers.insert(a.robot_fingers.begin(), a.robot_fingers.end());
+  return fingers.size();
+}
+
+class Chapter8MappingTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Chapter8MappingTest, PegFiveFingeredPrismatic) {
+  const RobotModel hand = LoadRobot(testing::AssetDir() / "robots" / (std::string(GetParam()) + ".robot.json"));
+  const Scene scene = MakeScene(MakePeg(), ObjectPose());
+  const std::vector<std::vector<int>> vfs = {{1}, {2, 3, 4, 5}};
+  const PrecisionGraspResult r = MapChapter8(hand, scene, PegPrismatic(scene), vfs, Eigen::Vector3d(0, 0, 0.045));
+  ExpectAcceptableGrasp(hand, scene, r, ContactFingers(hand, vfs));
+}
+
+TEST_P(Chapter8MappingTest, ReceptacleFourFingeredDisc) {
+  const RobotModel hand = LoadRobot(testing::AssetDir() / "robots" / (std::string(GetParam()) + ".robot.json"));
+  const Scene scene = MakeScene(MakeReceptacle(), ObjectPose());
+  const std::vector<std::vector<int>> vfs = {{1}, {2}, {3, 4}};
+  const PrecisionGraspResult r = MapChapter8(hand, scene, ReceptacleDisc(scene), vfs, Eigen::Vector3d(0, 0, 0.02));
+  ExpectAcceptableGrasp(hand, scene, r, ContactFingers(hand, vfs));
+}
+
+INSTANTIATE_TEST_SUITE_P(BundledHands, Chapter8MappingTest,
+                         ::testing::Values("utah_mit_hand", "salisbury_hand", "parallel_jaw_gripper"));
 
 }  // namespace
 }  // namespace pbd

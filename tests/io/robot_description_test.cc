@@ -154,10 +154,10 @@ TEST(RobotDescriptionTest, ParallelJawGripperMimic) {
   EXPECT_EQ(h.fingers[0].positions, std::vector<int>{0});
   EXPECT_EQ(h.fingers[1].positions, std::vector<int>{0});  // the mimic jaw follows position 0
   Eigen::VectorXd q(1);
-  q << 0.03;
+  q << 0.03;  // jaws 0.055 − 0.03 off the centre
   const auto X = gripper.CalcLinkPoses(q);
-  EXPECT_NEAR(X[static_cast<size_t>(gripper.FindLink("left_jaw"))].translation().y(), 0.015, 1e-12);
-  EXPECT_NEAR(X[static_cast<size_t>(gripper.FindLink("right_jaw"))].translation().y(), -0.015, 1e-12);
+  EXPECT_NEAR(X[static_cast<size_t>(gripper.FindLink("left_jaw"))].translation().y(), 0.025, 1e-12);
+  EXPECT_NEAR(X[static_cast<size_t>(gripper.FindLink("right_jaw"))].translation().y(), -0.025, 1e-12);
   // Pivot x from the primary (left, +y) jaw to the other: −y.
   EXPECT_NEAR((h.X_LP.linear().col(0) - Eigen::Vector3d(0, -1, 0)).norm(), 0.0, 1e-9);
   EXPECT_NEAR((h.X_LP.linear().col(2) - Eigen::Vector3d(0, 0, 1)).norm(), 0.0, 1e-9);
