@@ -43,9 +43,11 @@ void TranslateBundled(benchmark::State& state, const std::string& recording, con
 
 void BM_TranslateChapter8UtahMit(benchmark::State& state) { TranslateBundled(state, "chapter8_peg_insertion", "utah_mit_hand"); }
 void BM_TranslateChapter8Salisbury(benchmark::State& state) { TranslateBundled(state, "chapter8_peg_insertion", "salisbury_hand"); }
+void BM_TranslateChapter8Gripper(benchmark::State& state) { TranslateBundled(state, "chapter8_peg_insertion", "parallel_jaw_gripper"); }
 void BM_TranslatePickAndPlaceUtahMit(benchmark::State& state) { TranslateBundled(state, "pick_and_place_cylinder", "utah_mit_hand"); }
 BENCHMARK(BM_TranslateChapter8UtahMit)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_TranslateChapter8Salisbury)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_TranslateChapter8Gripper)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_TranslatePickAndPlaceUtahMit)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace

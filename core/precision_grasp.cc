@@ -58,7 +58,7 @@ Eigen::Isometry3d ContactFrame::X_WC() const {
 }
 
 ContactFrame CalcContactFrame(const Eigen::Vector3d& p_c0, const std::vector<Eigen::Vector3d>& p_ci,
-                              const Eigen::Vector3d& fallback_normal) {
+                              const Eigen::Vector3d& fallback_normal, const Eigen::Vector3d* p_inside) {
   if (p_ci.empty()) throw InputError("contact frame: contacts: expected at least 2 points, got 1");
   if (!p_c0.allFinite()) throw InputError("contact frame: p_c0: expected a finite point");
   std::vector<Eigen::Vector3d> all = {p_c0};
@@ -88,8 +88,15 @@ ContactFrame CalcContactFrame(const Eigen::Vector3d& p_c0, const std::vector<Eig
   } else {
     v = fit.eigenvectors.col(0).normalized();
   }
-  // Kang §7.8.1 sign rule: n = v if (v × l̂)·(p_cN − p_c0) > 0, else −v.
-  frame.n = v.cross(l_hat).dot(p_ci.back() - p_c0) > 0.0 ? v : Eigen::Vector3d(-v);
+  // Kang §7.8.1 sign rule: n = v if (v × l̂)·(p_cN − p_c0) > 0, else −v. It cannot decide when
+  // p_cN − p_c0 lies along l (two contacts, or collinear ones): then n points from c into the
+  // object (towards p_inside) when that is given, so the palm stays outside.
+  const double side = v.cross(l_hat).dot(p_ci.back() - p_c0);
+  if (std::abs(side) <= 1e-9 + 1e-6 * (p_ci.back() - p_c0).norm() && p_inside != nullptr && p_inside->allFinite()) {
+    frame.n = v.dot(*p_inside - frame.c) >= 0.0 ? v : Eigen::Vector3d(-v);
+  } else {
+    frame.n = side > 0.0 ? v : Eigen::Vector3d(-v);
+  }
   frame.l = (l - l.dot(frame.n) * frame.n).normalized();
   frame.m = frame.n.cross(frame.l);
   return frame;
@@ -407,6 +414,36 @@ RobotContactEstimate EstimateRobotContacts(const RobotModel& hand, const Functio
     if (k == primary) estimate.primary_count = count;
   }
 
+  // The secondary fingers side by side (in pivot-y order, across VFs) no closer than their tips
+  // are at the mid posture (less 10 %): a hand larger than the human's cannot bring adjacent
+  // fingers as close as the human's without their links meeting, so the hypotheses are spread
+  // about their centroid, in Π, until the closest pair is that far apart (at most 1.5 times).
+  {
+    std::vector<std::size_t> secondary;
+    for (std::size_t i = static_cast<std::size_t>(estimate.primary_count); i < estimate.fingers.size(); ++i) secondary.push_back(i);
+    std::stable_sort(secondary.begin(), secondary.end(), [&](std::size_t a, std::size_t b) {
+      return geometry.p_PT[static_cast<std::size_t>(estimate.fingers[a])].y() < geometry.p_PT[static_cast<std::size_t>(estimate.fingers[b])].y();
+    });
+    double scale = 1.0;
+    for (std::size_t k = 1; k < secondary.size(); ++k) {
+      const int a = estimate.fingers[secondary[k - 1]], b = estimate.fingers[secondary[k]];
+      const double wanted = 1.1 * (geometry.p_PT[static_cast<std::size_t>(a)] - geometry.p_PT[static_cast<std::size_t>(b)]).norm();
+      const double apart = (estimate.hypotheses_W[secondary[k]] - estimate.hypotheses_W[secondary[k - 1]]).norm();
+      if (apart > 1e-9) scale = std::max(scale, wanted / apart);
+    }
+    scale = std::min(scale, 1.5);
+    if (scale > 1.0 && secondary.size() >= 2) {
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+      for (std::size_t i : secondary) centre += estimate.hypotheses_W[i];
+      centre /= static_cast<double>(secondary.size());
+      for (std::size_t i : secondary) {
+        Eigen::Vector3d d = estimate.hypotheses_W[i] - centre;
+        d -= d.dot(plane_normal) * plane_normal;
+        estimate.hypotheses_W[i] += (scale - 1.0) * d;
+      }
+    }
+  }
+
   // Kang §7.8.2 steps 2 and 4: cull, then snap to the surface with the edge margin.
   const Eigen::Isometry3d X_OW = X_WO.inverse();
   const std::vector<int> candidates = CullSurfacePoints(points_O, X_OW.linear() * plane_normal, params);
@@ -433,6 +470,51 @@ RobotContactEstimate EstimateRobotContacts(const RobotModel& hand, const Functio
     estimate.point_indices.push_back(index);
     estimate.p_W.push_back(p_W);
     estimate.n_W.push_back((X_WO.linear() * p.n_O).normalized());
+  }
+  // Two contact fingers (a gripper's jaws) hold only with an antipodal pair — two point contacts
+  // with friction are in force closure only when the line through them lies in both friction
+  // cones (Nguyen 1988): of the candidate pairs within 3 cm of the hypotheses whose normals are
+  // within 15° of opposite and whose connecting line is within 15° of both inward normals, the
+  // pair nearest the hypotheses (least sum of squared distances) replaces the snapped points.
+  if (estimate.fingers.size() == 2) {
+    const Eigen::Vector3d h0_O = X_OW * estimate.hypotheses_W[0];
+    const Eigen::Vector3d h1_O = X_OW * estimate.hypotheses_W[1];
+    const double cos15 = std::cos(DegToRad(15.0));
+    std::vector<int> near0, near1;
+    for (int c : candidates) {
+      const Eigen::Vector3d& p = points_O[static_cast<std::size_t>(c)].p_OP;
+      if ((p - h0_O).norm() <= 0.03) near0.push_back(c);
+      if ((p - h1_O).norm() <= 0.03) near1.push_back(c);
+    }
+    int best0 = -1, best1 = -1;
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (int i : near0) {
+      const OrientedPoint& a = points_O[static_cast<std::size_t>(i)];
+      const double d0 = (a.p_OP - h0_O).squaredNorm();
+      if (d0 >= best_cost) continue;
+      for (int j : near1) {
+        const OrientedPoint& b = points_O[static_cast<std::size_t>(j)];
+        const Eigen::Vector3d across = b.p_OP - a.p_OP;
+        const double length = across.norm();
+        if (length < 1e-9 || a.n_O.dot(b.n_O) > -cos15) continue;
+        if (across.dot(-a.n_O) < cos15 * length || across.dot(b.n_O) < cos15 * length) continue;
+        const double cost = d0 + (b.p_OP - h1_O).squaredNorm();
+        if (cost < best_cost) {
+          best_cost = cost;
+          best0 = i;
+          best1 = j;
+        }
+      }
+    }
+    if (best0 >= 0) {
+      const int chosen[2] = {best0, best1};
+      for (int k = 0; k < 2; ++k) {
+        const OrientedPoint& q = points_O[static_cast<std::size_t>(chosen[k])];
+        estimate.point_indices[static_cast<std::size_t>(k)] = chosen[k];
+        estimate.p_W[static_cast<std::size_t>(k)] = X_WO * q.p_OP;
+        estimate.n_W[static_cast<std::size_t>(k)] = (X_WO.linear() * q.n_O).normalized();
+      }
+    }
   }
   return estimate;
 }
@@ -788,7 +870,8 @@ PrecisionGraspResult CalcPrecisionGrasp(const RobotModel& hand, const Functional
   p_c0 /= estimate.primary_count;
   const std::vector<Eigen::Vector3d> p_ci(estimate.p_W.begin() + estimate.primary_count, estimate.p_W.end());
   try {
-    result.contact_frame = CalcContactFrame(p_c0, p_ci, estimate.plane_normal_W);
+    const Eigen::Vector3d p_W_inside = X_WO * p_O_centre;
+    result.contact_frame = CalcContactFrame(p_c0, p_ci, estimate.plane_normal_W, &p_W_inside);
   } catch (const InputError& e) {
     return infeasible(e.what());
   }
@@ -872,9 +955,13 @@ PrecisionGraspResult CalcPrecisionGrasp(const RobotModel& hand, const Functional
     grasp.q = best_q;
   }
 
-  // Contacts: the surface point nearest each fingertip pad.
+  // Contacts: the surface point nearest each fingertip pad — or, where the tip link's own shapes
+  // (a flat jaw, a box pad) come nearer the object than the pad sphere does, the point where that
+  // link meets the surface, with its normal: a parallel jaw touches a cylinder where its face is
+  // tangent, not where its tip point is.
   const std::vector<Eigen::Isometry3d> X_WL = hand.CalcLinkPoses(grasp.q, grasp.X_WB);
   const Eigen::Isometry3d X_OW = X_WO.inverse();
+  const PosedRobotHand posed_contacts = collision.Pose(grasp.X_WB, grasp.q);
   std::string reason;
   for (std::size_t k = 0; k < estimate.fingers.size(); ++k) {
     const RobotFinger& f = decl.fingers[static_cast<std::size_t>(estimate.fingers[k])];
@@ -886,6 +973,15 @@ PrecisionGraspResult CalcPrecisionGrasp(const RobotModel& hand, const Functional
     contact.p_WC = X_WO * sd.p_OQ;
     contact.n_W = (X_WO.linear() * sd.n_O).normalized();
     contact.gap = sd.distance - f.tip_radius;
+    const LinkCollisionShapes& tip_shapes = posed_contacts.links[static_cast<std::size_t>(f.tip_link)];
+    if (!tip_shapes.polyhedra.empty()) {
+      const LinkObjectProximity link = CalcLinkObjectProximity(tip_shapes, object, X_WO);
+      if (!link.penetrating && link.distance < contact.gap - 1e-6) {
+        contact.p_WC = link.p_W_object;
+        contact.n_W = link.n_W.normalized();
+        contact.gap = link.distance;
+      }
+    }
     grasp.contacts.push_back(contact);
     const double error = (p_WT - optimizer.targets()[k]).norm();
     if (reason.empty() && error > params.contact_tolerance) {

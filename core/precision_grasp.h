@@ -38,10 +38,14 @@ struct ContactFrame {
 /// (v × l̂)·(p_cN − p_c0) > 0, else −v; l is then made orthogonal to n (l − (l·n)n; exact for
 /// coplanar points) and m = n × l. When the points are collinear (N = 1, or the two smallest
 /// covariance eigenvalues both below 1e-12 × the largest + 1e-18 m²) v is `fallback_normal` made
-/// orthogonal to l. Throws InputError "contact frame: ..." for N = 0, non-finite points, all
-/// p_ci summing to p_c0 (l = 0), or a fallback normal parallel to l when it is needed.
+/// orthogonal to l. When the sign rule cannot decide (p_cN − p_c0 along l: two contacts, or
+/// collinear ones) and `p_inside` is given (a point inside the object), n points from c towards
+/// it, so the palm (behind c along −n) stays outside the object. Throws InputError "contact
+/// frame: ..." for N = 0, non-finite points, all p_ci summing to p_c0 (l = 0), or a fallback
+/// normal parallel to l when it is needed.
 ContactFrame CalcContactFrame(const Eigen::Vector3d& p_c0, const std::vector<Eigen::Vector3d>& p_ci,
-                              const Eigen::Vector3d& fallback_normal = Eigen::Vector3d::UnitZ());
+                              const Eigen::Vector3d& fallback_normal = Eigen::Vector3d::UnitZ(),
+                              const Eigen::Vector3d* p_inside = nullptr);
 
 /// Parameters of the precision-grasp mapping. Angles in rad, lengths in m.
 struct PrecisionGraspParams {

@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/collision.h"
 #include "core/demo_synthesizer.h"
 #include "core/error.h"
+#include "core/fingertip_grasp.h"
+#include "core/motion_profiles.h"
+#include "core/primitive_shapes.h"
 #include "core/seeded_random.h"
 #include "core/units.h"
 
@@ -66,6 +70,31 @@ HandJoints GraspPosture(double radius) {
 
 void SetDips(HandJoints* q) {
   for (int f = 0; f < 4; ++f) (*q)[kIndexDip + 4 * f] = EstimateDipFromPip((*q)[kIndexPip + 4 * f]);
+}
+
+// The preshape of a fingertip grasp (§4.3.1: the aperture opens beyond the object): the grasp
+// posture with every finger's MCP and PIP 25° more extended, the fingers 5° more spread, the thumb
+// 12.5° less abducted and its IP 25° more extended — the fingertip polygon about 1.5 times the
+// grasp's, so the manipulation's stays below the reach's peak (§4.4.2). Kept within the limits
+// of the default hand (HandModel's ranges).
+double FingertipArea(const HandModel& model, const HandJoints& q) {
+  const HandPose pose = model.CalcForwardKinematics(q);
+  return CalcFingertipPolygon(pose.p_HF, Eigen::Vector3d::Zero()).area;
+}
+
+HandJoints OpenedFrom(const HandJoints& q_grasp) {
+  HandJoints q = q_grasp;
+  for (int f = 0; f < 4; ++f) {
+    q[kIndexMcp + 4 * f] = std::max(q[kIndexMcp + 4 * f] - DegToRad(25), DegToRad(-45));
+    q[kIndexPip + 4 * f] = std::max(q[kIndexPip + 4 * f] - DegToRad(25), 0.0);
+  }
+  q[kIndexAbd] = std::min(q[kIndexAbd] + DegToRad(5), DegToRad(20));
+  q[kRingAbd] = std::min(q[kRingAbd] + DegToRad(5), DegToRad(20));
+  q[kLittleAbd] = std::min(q[kLittleAbd] + DegToRad(5), DegToRad(30));
+  q[kThumbCmcAbd] = std::max(q[kThumbCmcAbd] - DegToRad(12.5), 0.0);
+  q[kThumbIp] = std::max(q[kThumbIp] - DegToRad(25), DegToRad(-20));
+  SetDips(&q);
+  return q;
 }
 
 // Minimum-jerk speed shape ds/dτ / 30 (τ²(1 − τ)²), zero outside (0, 1).
@@ -153,6 +182,95 @@ Eigen::Isometry3d GraspInObject(ManipulationKind kind, const ObjectInfo& obj, co
   return MakePose(R_OH, p_OH);
 }
 
+// The mesh of an asset model ("objects/<stem>.obj"): the thesis object of that stem.
+const TriangleMesh& ThesisObjectMesh(const std::string& model) {
+  static const std::vector<ThesisObject> objects = MakeThesisObjects();  // thread-safe initialisation
+  const size_t slash = model.find_last_of('/');
+  std::string stem = model.substr(slash == std::string::npos ? 0 : slash + 1);
+  stem = stem.substr(0, stem.find('.'));
+  for (const ThesisObject& o : objects) {
+    if (o.name == stem) return o.mesh;
+  }
+  throw InputError("task synthesis: a fingertip grasp needs one of the thesis objects (assets/objects), got '" + model + "'");
+}
+
+// The object of a lying start: its z axis along +y_W, x along +x_W, resting on the table, its
+// mid-length where the standing object's footprint centre would be.
+Eigen::Isometry3d LyingPose(const Eigen::Vector3d& p_start, const MeshBounds& b) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Vector3d mid_O(0.5 * (b.min.x() + b.max.x()), 0.5 * (b.min.y() + b.max.y()), 0.5 * (b.min.z() + b.max.z()));
+  // R maps y_O to −z_W: the lowest point is y_O = b.max.y().
+  const Eigen::Vector3d p = p_start + Eigen::Vector3d(0, 0, b.max.y()) - Eigen::Vector3d(R * mid_O).cwiseProduct(Eigen::Vector3d(1, 1, 0));
+  return MakePose(R, p);
+}
+
+struct FingertipPlan {
+  Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();
+  HandJoints q_grasp = HandJoints::Zero();
+};
+
+// The fingertip grasps of SynthGraspStyle (docs/segmentation.md "Synthesizer"), posed by
+// SolveFingertipGrasp on the object's mesh at X_WO with the table (z_W = 0) as the support. The
+// targets are laid out in W about the object's top; the hand pose search starts from a clawed
+// nominal posture's pads fitted to them.
+FingertipPlan PlanFingertipGrasp(const SubtaskSpec& spec, const std::string& model, const HandModelParams& hand,
+                                 const Eigen::Isometry3d& X_WO) {
+  const TriangleMesh& mesh = ThesisObjectMesh(model);
+  const CollisionObject object = CollisionObject::Make(mesh, model);
+  const MeshBounds& b = object.bounds();
+  const Eigen::Matrix3d R_WO = X_WO.linear();
+  std::vector<FingertipTarget> targets;
+  Eigen::Vector3d p_W_top;
+  auto add = [&](int digit, const Eigen::Vector3d& p_W, const Eigen::Vector3d& n_W) {
+    const Eigen::Isometry3d X_OW = X_WO.inverse();
+    targets.push_back({digit, X_OW * p_W, (R_WO.transpose() * n_W).normalized()});
+  };
+  // The posture the pose search starts from.
+  HandJoints q_nominal = MakeClawPosture();
+  if (spec.grasp_style == SynthGraspStyle::kFingertipDisc) {
+    // Kang §8.5 first grasp: tips on the side wall 35 % of the height below the top.
+    const double radius = 0.5 * (b.max.x() - b.min.x()), height = b.max.z() - b.min.z();
+    const Eigen::Vector3d centre = X_WO * Eigen::Vector3d(0.5 * (b.min.x() + b.max.x()), 0.5 * (b.min.y() + b.max.y()), b.max.z());
+    p_W_top = centre;
+    const double angles[4] = {DegToRad(130), DegToRad(50), DegToRad(10), DegToRad(-30)};  // thumb, index, middle, ring
+    for (int digit = 0; digit < 4; ++digit) {
+      const Eigen::Vector3d n(std::cos(angles[digit]), std::sin(angles[digit]), 0.0);
+      add(digit, centre + radius * n - Eigen::Vector3d(0, 0, 0.35 * height), n);
+    }
+    // The fingers spread round the rim, the little finger curled out of the way.
+    q_nominal[kIndexAbd] = DegToRad(10);
+    q_nominal[kRingAbd] = DegToRad(8);
+    q_nominal[kLittleMcp] = DegToRad(75);
+    q_nominal[kLittlePip] = DegToRad(95);
+  } else {
+    // Kang §8.5 second grasp, on an object lying along +y_W: the finger pads 30° above the far
+    // side's equator, 1.6 cm apart along it (index at +y_W), centred 1 cm towards its +z_O end (the end that stays out of the hole);
+    // the thumb's on the near side opposite the index–middle gap.
+    const double radius = 0.5 * (b.max.x() - b.min.x());
+    const Eigen::Vector3d axis_W = R_WO * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d mid = X_WO * Eigen::Vector3d(0.5 * (b.min.x() + b.max.x()), 0.5 * (b.min.y() + b.max.y()),
+                                                      0.5 * (b.min.z() + b.max.z()) + 0.01);
+    p_W_top = mid + radius * Eigen::Vector3d::UnitZ();
+    const double up = DegToRad(30);
+    const Eigen::Vector3d n_far(std::cos(up), 0, std::sin(up)), n_near(-std::cos(up), 0, std::sin(up));
+    for (int digit = 1; digit <= 4; ++digit) add(digit, mid + (2.5 - digit) * 0.016 * axis_W + radius * n_far, n_far);
+    add(0, mid + 0.008 * axis_W + radius * n_near, n_near);
+  }
+  SetDips(&q_nominal);
+  FingertipGraspParams params;
+  params.tip_clearance = 0.003;
+  params.margin = 0.002;
+  params.max_evaluations = 1000;
+  params.reach_tolerance = 0.0015;  // the tip 1.5–4.5 mm off the surface: touching, not penetrating
+  params.up_O = R_WO.transpose() * Eigen::Vector3d::UnitZ();
+  params.support_O = Eigen::Hyperplane<double, 3>(R_WO.transpose() * Eigen::Vector3d::UnitZ(),
+                                                  X_WO.inverse() * Eigen::Vector3d(p_W_top.x(), p_W_top.y(), 0.0));
+  const HandModel hand_model = HandModel::Make(hand);
+  const FingertipGrasp g = SolveFingertipGrasp(hand_model, object, targets, q_nominal, params);
+  if (!g.found) throw InputError("task synthesis: " + model + ": " + g.reason);
+  return {g.X_OH, g.q};
+}
+
 // A pose between two others: translation along the straight line plus an upward bow, rotation by
 // slerp, both by the progress s.
 Eigen::Isometry3d Blend(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B, double s, double bow) {
@@ -182,7 +300,7 @@ struct Plan {
     ObjectInfo obj;
     Eigen::Isometry3d X_WO_before, X_WO_after, X_OH;
     Eigen::Isometry3d X_WH_from, X_WH_grasp, X_WH_release;
-    HandJoints q_from, q_contact, q_grasp, q_release;
+    HandJoints q_from, q_pre, q_contact, q_grasp, q_release;
     double t0 = 0, t_reach_end = 0, t_manip = 0, t_manip_end = 0, t_end = 0;
     ReachProgress progress;
     explicit Sub(const SubtaskSpec& s) : spec(s), progress(s) {}
@@ -208,8 +326,14 @@ Eigen::Isometry3d ManipulatedObjectPose(const Plan::Sub& sub, double u, double* 
       const Eigen::Vector3d above = p1 + Eigen::Vector3d(0, 0, 0.06);
       const double s1 = MinimumJerk(u / 0.6);
       const double s2 = MinimumJerk((u - 0.45) / 0.55);
-      return MakePose(Eigen::Matrix3d::Identity(),
-                      p0 + s1 * (above - p0) + Eigen::Vector3d(0, 0, 0.06 * std::sin(kPi * s1)) + s2 * (p1 - above));
+      // A lying object is stood up over the transport (rotation by slerp).
+      const Eigen::Matrix3d R =
+          sub.spec.start_lying ? Eigen::Quaterniond(sub.X_WO_before.linear())
+                                     .slerp(s1, Eigen::Quaterniond(sub.X_WO_after.linear()))
+                                     .normalized()
+                                     .toRotationMatrix()
+                               : Eigen::Matrix3d::Identity();
+      return MakePose(R, p0 + s1 * (above - p0) + Eigen::Vector3d(0, 0, 0.06 * std::sin(kPi * s1)) + s2 * (p1 - above));
     }
     case ManipulationKind::kScrew: {
       // Transport to 1.5 cm above the hole (first 35 %), then turning: periodic wrist roll about the
@@ -242,7 +366,7 @@ Sample Evaluate(const Plan& plan, double t, Eigen::Isometry3d* X_WO_held) {
       // An upward bow of 15 % of the distance (keeps the speed single-peaked).
       const double bow = 0.15 * (s.X_WH_grasp.translation() - s.X_WH_from.translation()).norm();
       out.X_WH = Blend(s.X_WH_from, s.X_WH_grasp, s.progress(tau), bow);
-      const HandJoints q_pre = PreshapePosture();
+      const HandJoints& q_pre = s.q_pre;
       out.q = tau < sp.peak_aperture_at
                   ? HandJoints(s.q_from + MinimumJerk(tau / sp.peak_aperture_at) * (q_pre - s.q_from))
                   : HandJoints(q_pre + MinimumJerk((tau - sp.peak_aperture_at) / (1 - sp.peak_aperture_at)) *
@@ -356,6 +480,10 @@ SynthesizedTask MakeTaskDemonstration(const TaskSynthesisParams& p) {
       CheckPositive(s.pause_width, 0.01, where + "pause_width");
       CheckPositive(s.pause_depth, 0, where + "pause_depth");
     }
+    if (s.start_lying && s.kind != ManipulationKind::kInsert) {
+      throw InputError("task synthesis: " + where + "start_lying: only an insert stands its object up, got " +
+                       ManipulationKindName(s.kind));
+    }
   }
 
   Rng rng(p.seed);
@@ -368,6 +496,7 @@ SynthesizedTask MakeTaskDemonstration(const TaskSynthesisParams& p) {
       GraspInObject(ManipulationKind::kPickAndPlace, ObjectInfo{}, p.hand).linear();
   Eigen::Isometry3d X_WH_prev = MakePose(R_WH_start, Eigen::Vector3d(0.05, -0.30, 0.20));
   HandJoints q_prev = OpenPosture();
+  const HandModel hand_model = HandModel::Make(p.hand);
   double t = 0;
   Demonstration demo;
   demo.name = p.name;
@@ -400,15 +529,28 @@ SynthesizedTask MakeTaskDemonstration(const TaskSynthesisParams& p) {
     }
     if (sub.spec.kind == ManipulationKind::kInsert) p_goal.z() = 0.01;  // 1 cm into the receptacle's floor
     sub.X_WO_before = MakePose(Eigen::Matrix3d::Identity(), p_start);
+    if (sub.spec.start_lying) sub.X_WO_before = LyingPose(p_start, CollisionObject::Make(ThesisObjectMesh(sub.obj.model), sub.obj.model).bounds());
     sub.X_WO_after = MakePose(Eigen::Matrix3d::Identity(), p_goal);
-    sub.X_OH = GraspInObject(sub.spec.kind, sub.obj, p.hand);
+    if (sub.spec.grasp_style == SynthGraspStyle::kWrap) {
+      sub.X_OH = GraspInObject(sub.spec.kind, sub.obj, p.hand);
+      sub.q_grasp = GraspPosture(sub.obj.grasp_radius);
+    } else {
+      const FingertipPlan fingertip = PlanFingertipGrasp(sub.spec, sub.obj.model, p.hand, sub.X_WO_before);
+      sub.X_OH = fingertip.X_OH;
+      sub.q_grasp = fingertip.q_grasp;
+    }
     sub.X_WH_from = X_WH_prev;
     sub.X_WH_grasp = sub.X_WO_before * sub.X_OH;
     sub.X_WH_release = sub.X_WO_after * sub.X_OH;
     sub.q_from = q_prev;
-    sub.q_grasp = GraspPosture(sub.obj.grasp_radius);
-    sub.q_contact = PreshapePosture() + 0.8 * (sub.q_grasp - PreshapePosture());
-    sub.q_release = PreshapePosture() + 0.3 * (sub.q_grasp - PreshapePosture());
+    sub.q_pre = PreshapePosture();
+    if (sub.spec.grasp_style != SynthGraspStyle::kWrap) {
+      // The wider of the usual preshape and the fingertip grasp opened (by fingertip polygon area).
+      const HandJoints opened = OpenedFrom(sub.q_grasp);
+      if (FingertipArea(hand_model, opened) > FingertipArea(hand_model, sub.q_pre)) sub.q_pre = opened;
+    }
+    sub.q_contact = sub.q_pre + 0.8 * (sub.q_grasp - sub.q_pre);
+    sub.q_release = sub.q_pre + 0.3 * (sub.q_grasp - sub.q_pre);
     sub.t0 = t;
     sub.t_reach_end = t + sub.spec.reach_s;
     sub.t_manip = sub.t_reach_end + sub.spec.grasp_rest_s;
@@ -600,16 +742,20 @@ TaskSynthesisParams MakeScenarioParams(std::string_view name) {
   p.rate = 4.5;
   p.track_objects = true;
   if (name == "chapter8_peg_insertion") {
-    SubtaskSpec receptacle;  // Kang §8.2: the receptacle first, grasped as a disc (radius 4 cm)
+    SubtaskSpec receptacle;  // Kang §8.2: the receptacle first, §8.5's four-fingered disc grasp
     receptacle.kind = ManipulationKind::kPickAndPlace;
+    receptacle.grasp_style = SynthGraspStyle::kFingertipDisc;
     receptacle.object_model = "objects/receptacle.obj";
     receptacle.object_id = "receptacle";
     receptacle.object_grasp_radius = 0.04;
     receptacle.object_grasp_height = 0.02;
     receptacle.reach_s = 1.8;
-    receptacle.manipulation_s = 1.8;
-    SubtaskSpec peg;  // then the peg, into the receptacle where it now stands
+    receptacle.manipulation_s = 2.4;  // slow enough that its volume sweep rate stays below the reaches' (§4.4.2)
+    SubtaskSpec peg;  // then the peg, picked up lying (§8.5's five-fingered prismatic grasp) and
+                      // stood up into the receptacle where it now stands
     peg.kind = ManipulationKind::kInsert;
+    peg.grasp_style = SynthGraspStyle::kFingertipPrismatic;
+    peg.start_lying = true;
     peg.object_model = "objects/peg.obj";
     peg.object_id = "peg";
     peg.object_grasp_radius = 0.0125;

@@ -37,6 +37,18 @@ const char* ManipulationKindName(ManipulationKind kind);
 /// pick_and_place, insert or screw".
 ManipulationKind ParseManipulationKind(std::string_view name);
 
+/// How the synthesised hand holds a subtask's object.
+enum class SynthGraspStyle {
+  kWrap,                 ///< the default: fingers wrapped round it (power grasps)
+  /// Kang §8.5's first Chapter 8 grasp: palm down over the object, the thumb, index, middle and
+  /// ring pads on its side wall round the rim (thumb opposite the middle, index and ring 40° to
+  /// either side of it), the little finger curled clear — a four-fingered disc grasp.
+  kFingertipDisc,
+  /// Kang §8.5's second: palm down over an object lying along +y_W, the four finger pads in a
+  /// row along its far (+x_W) side, the thumb's on the near side — a five-fingered prismatic grasp.
+  kFingertipPrismatic,
+};
+
 /// One subtask's timing (s) and shape.
 struct SubtaskSpec {
   ManipulationKind kind = ManipulationKind::kPickAndPlace;
@@ -68,6 +80,12 @@ struct SubtaskSpec {
   /// place after that subtask — the Chapter 8 peg goes into the receptacle just placed — instead of
   /// a new receptacle fixture at the goal. -1: a new fixture.
   int receptacle_from = -1;
+  /// The grasp (SynthGraspStyle); fingertip grasps are posed by core/fingertip_grasp.h so that
+  /// only the touching digits' distal segments come within grasp recognition's 1 cm tolerance.
+  SynthGraspStyle grasp_style = SynthGraspStyle::kWrap;
+  /// The object starts lying on its side, its z axis along +y_W (centred where it would stand),
+  /// and the manipulation stands it up (the Chapter 8 peg, picked up from the table and inserted).
+  bool start_lying = false;
   double narrow_at = -1;
   double narrow_depth = 0.8;
   double narrow_width = 0.06;

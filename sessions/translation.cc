@@ -498,6 +498,12 @@ TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& in
     si.object_id = sub.object.id;
     si.grasp = st.grasp;
     si.q_hand_open = q_open;
+    if (st.grasp.feasible && st.grasp.kind == RobotGraspKind::kPrecision) {
+      // A fingertip grasp opens a quarter of the way to the extended posture, not all the way:
+      // the fingers clear the object yet stay near it, so a grasp low on an object does not swing
+      // them through the table (docs/translator.md "From a session").
+      si.q_hand_open = st.grasp.q + 0.25 * (q_open - st.grasp.q);
+    }
     if (st.grasp.feasible) {
       for (int f = sub.grasp_frame; f <= sub.ungrasp_frame; ++f) {
         const Eigen::Isometry3d* X = FindObjectPose(demo.frames[static_cast<std::size_t>(f)], sub.object.id);

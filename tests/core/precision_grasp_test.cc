@@ -51,6 +51,17 @@ TEST(PrecisionGraspTest, ContactFrameOfTwoPointsUsesFallbackNormal) {
   EXPECT_NEAR((f.l - Eigen::Vector3d(0, 1, 0)).norm(), 0.0, 1e-12);
   // v = the fallback made ⊥ l = z; (z × y)·(0, 0.05, 0) = 0 is not > 0 → n = −z.
   EXPECT_NEAR((f.n - Eigen::Vector3d(0, 0, -1)).norm(), 0.0, 1e-12);
+  // The rule cannot decide for two points; given a point inside the object, n points at it from
+  // c (the palm, behind c, stays outside), whichever side that is.
+  const Eigen::Vector3d above(0, 0.025, 0.02), below(0, 0.025, -0.02);
+  const ContactFrame up = CalcContactFrame({0, 0, 0}, {{0, 0.05, 0}}, Eigen::Vector3d(0, 0.3, 1), &above);
+  EXPECT_NEAR((up.n - Eigen::Vector3d(0, 0, 1)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((up.l.cross(up.m) - up.n).norm(), 0.0, 1e-12);
+  const ContactFrame down = CalcContactFrame({0, 0, 0}, {{0, 0.05, 0}}, Eigen::Vector3d(0, 0.3, 1), &below);
+  EXPECT_NEAR((down.n - Eigen::Vector3d(0, 0, -1)).norm(), 0.0, 1e-12);
+  // Where the rule decides, the inside point does not override it.
+  const ContactFrame ruled = CalcContactFrame({0, 0, 0}, {{2, 1, 0}, {2, -1, 0}}, Eigen::Vector3d::UnitZ(), &above);
+  EXPECT_NEAR((ruled.n - CalcContactFrame({0, 0, 0}, {{2, 1, 0}, {2, -1, 0}}).n).norm(), 0.0, 1e-12);
   EXPECT_THROW(
       {
         try {

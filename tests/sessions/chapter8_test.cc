@@ -1,0 +1,117 @@
+// The bundled Chapter 8 demonstration (assets/recordings/chapter8_peg_insertion.json, Kang §8):
+// its grasps are synthesised as the thesis's — the receptacle's four-fingered disc grasp and the
+// peg's five-fingered prismatic grasp (§8.5) — and the analysis recognises them; the translator
+// maps both onto every bundled hand and plans the whole task for the gripper.
+#include <filesystem>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/grasp_taxonomy.h"
+#include "core/virtual_finger.h"
+#include "sessions/translation.h"
+#include "sessions/workflow.h"
+#include "tests/test_support.h"
+
+namespace pbd {
+namespace {
+
+using ::testing::HasSubstr;
+
+class Chapter8Test : public ::testing::Test {
+ protected:
+  // Analyses the bundled recording in this test's own folder.
+  Session Analyze(bool adjust) {
+    dir_ = testing::MakeTempDir(std::string("chapter8_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    session_ = dir_ / "chapter8.session.json";
+    std::filesystem::copy_file(testing::AssetDir() / "recordings/chapter8_peg_insertion.json",
+                               dir_ / "chapter8_peg_insertion.json");
+    AnalyzeOptions options;
+    options.params.adjust_hand_pose = adjust;
+    return AnalyzeRecording(dir_ / "chapter8_peg_insertion.json", session_, options).session;
+  }
+  std::filesystem::path dir_, session_;
+};
+
+TEST_F(Chapter8Test, RecognisesTheGraspsOfSection85) {
+  const Session s = Analyze(true);
+  // §8.2: a 2-task, the receptacle picked and placed, then the peg inserted into it.
+  ASSERT_EQ(s.results.subtasks.size(), 2u);
+  const SubtaskResult& receptacle = s.results.subtasks[0];
+  const SubtaskResult& peg = s.results.subtasks[1];
+  EXPECT_EQ(receptacle.object.id, "receptacle");
+  EXPECT_EQ(peg.object.id, "peg");
+  ASSERT_TRUE(receptacle.grasp.has_value());
+  ASSERT_TRUE(peg.grasp.has_value());
+  // §8.5, first grasp: "Contact code is 011110 (no contact with palm and last finger)", VFs
+  // {0}{1}{2 3} in the thesis's 0-based fingers = {(1)(2)(34)}; non-volar, the contacts on a
+  // circle (disc fit far below the prismatic fit). Our capsule-surface contacts also count the
+  // index's middle phalanx after the §6.3.1 adjustment (N1 = 5, docs/segmentation.md
+  // "Synthesizer"), so the label is the composite disc grasp; without the adjustment it is the
+  // four-fingered disc grasp (below).
+  EXPECT_EQ(receptacle.grasp->contact_code, "011110");
+  EXPECT_FALSE(receptacle.grasp->volar);
+  EXPECT_EQ(receptacle.grasp->n0, 4);
+  EXPECT_EQ(FormatVirtualFingers(receptacle.grasp->best.vfs), "{(1)(2)(34)}");
+  EXPECT_EQ(receptacle.label.type, GraspType::kDiscPinch);
+  // §8.5, second grasp: "Contact code is 111110 (no contact with palm)", N0 = N1 = 5, VFs
+  // {0}{1 2 3 4} = {(1)(2345)}: "FIVE-FINGERED PRISMATIC GRASP".
+  EXPECT_EQ(peg.grasp->contact_code, "111110");
+  EXPECT_EQ(peg.grasp->n0, 5);
+  EXPECT_EQ(peg.grasp->n1, 5);
+  EXPECT_EQ(FormatVirtualFingers(peg.grasp->best.vfs), "{(1)(2345)}");
+  EXPECT_EQ(peg.label.type, GraspType::kPrismaticPrecision);
+  EXPECT_EQ(peg.label.n_fingers, 5);
+  EXPECT_EQ(GraspLabelName(peg.label), "FIVE-FINGERED PRISMATIC GRASP");
+}
+
+TEST_F(Chapter8Test, WithoutTheAdjustmentTheReceptacleIsTheFourFingeredDiscGrasp) {
+  const Session s = Analyze(false);
+  ASSERT_EQ(s.results.subtasks.size(), 2u);
+  const SubtaskResult& receptacle = s.results.subtasks[0];
+  ASSERT_TRUE(receptacle.grasp.has_value());
+  EXPECT_EQ(receptacle.grasp->contact_code, "011110");
+  EXPECT_EQ(receptacle.grasp->n0, 4);
+  EXPECT_EQ(receptacle.grasp->n1, 4);
+  EXPECT_EQ(GraspLabelName(receptacle.label), "FOUR-FINGERED DISC GRASP");
+  EXPECT_EQ(GraspLabelName(s.results.subtasks[1].label), "FIVE-FINGERED PRISMATIC GRASP");
+}
+
+TEST_F(Chapter8Test, BothGraspsMapOntoEveryBundledHandAndTheGripperPlansTheTask) {
+  Analyze(true);
+  for (const char* hand : {"utah_mit_hand", "salisbury_hand", "parallel_jaw_gripper"}) {
+    RobotSystemOptions options;
+    options.hand = hand;
+    const std::unique_ptr<RobotSystem> robot = RobotSystem::Load(options);
+    const TaskTranslation t = TranslateSession(session_, *robot);
+    ASSERT_EQ(t.subtasks.size(), 2u) << hand;
+    for (const SubtaskTranslation& st : t.subtasks) {
+      // Precision labels: Kang §7.8's fingertip precision grasp, every contact on the surface.
+      EXPECT_EQ(st.grasp.kind, RobotGraspKind::kPrecision) << hand << " subtask " << st.subtask;
+      ASSERT_TRUE(st.grasp.feasible) << hand << " subtask " << st.subtask << ": " << st.grasp.reason;
+      EXPECT_TRUE(robot->hand().WithinLimits(st.grasp.q)) << hand;
+      EXPECT_LE(st.grasp.max_penetration, 0.0005) << hand;
+      for (const RobotContact& c : st.grasp.contacts) EXPECT_LE(std::abs(c.gap), 0.002) << hand;
+      EXPECT_GT(st.grasp.quality.epsilon, 0.0) << hand << " subtask " << st.subtask;
+    }
+    if (std::string(hand) == "parallel_jaw_gripper") {
+      // The whole 2-task plan (Kang §7.5) for the gripper on the PUMA, placed automatically.
+      ASSERT_TRUE(t.plan.feasible) << t.plan.reason;
+      EXPECT_TRUE(t.arm_placed_automatically);
+      ASSERT_EQ(t.plan.subtasks.size(), 2u);
+      for (const auto& sp : t.plan.subtasks) {
+        EXPECT_GE(sp.min_clearance, 0.0);
+      }
+    } else {
+      // The larger hands meet the table where the peg is released low in the receptacle
+      // (docs/translator.md "Status"): an infeasible plan that says so, never a partial one.
+      EXPECT_FALSE(t.plan.feasible) << hand;
+      EXPECT_THAT(t.plan.reason, HasSubstr("to the table")) << hand;
+      EXPECT_TRUE(t.plan.points.empty()) << hand;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace pbd
