@@ -195,6 +195,7 @@ std::string WriteReviewHtml(const ReviewPage& page) {
   for (const ReviewSubtaskSection& st : page.subtasks) {
     s << "<a href=\"#subtask-" << st.subtask << "\">Subtask " << st.subtask << "</a>";
   }
+  for (const ReviewRobotSection& r : page.robots) s << "<a href=\"#" << HtmlEscape(r.id) << "\">" << HtmlEscape(r.title) << "</a>";
   s << "<a href=\"#editor\">Overrides</a></nav>\n";
 
   s << "<section id=\"summary\"><h2>Summary</h2>\n";
@@ -235,6 +236,17 @@ std::string WriteReviewHtml(const ReviewPage& page) {
         << "\"></video>\n";
     }
     if (!st.printout.empty()) s << "<h3>Recognition printout</h3>\n<pre>" << HtmlEscape(st.printout) << "</pre>\n";
+    s << "</section>\n";
+  }
+
+  for (const ReviewRobotSection& r : page.robots) {
+    s << "<section id=\"" << HtmlEscape(r.id) << "\"><h2>" << HtmlEscape("Robot execution — " + r.title) << "</h2>\n";
+    Facts(s, r.facts);
+    if (!r.video.empty()) {
+      s << "<figure><video controls loop muted preload=\"metadata\" width=\"640\" src=\"" << HtmlEscape(r.video)
+        << "\"></video><figcaption>" << HtmlEscape(r.video_caption) << "</figcaption></figure>\n";
+    }
+    Images(s, r.images);
     s << "</section>\n";
   }
 

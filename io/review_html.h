@@ -53,6 +53,17 @@ struct ReviewSubtaskSection {
   std::string object;              ///< grasped object id
 };
 
+/// The translator's results for one robot (Kang §7–8): its plan facts, the execution snapshots
+/// and video (Fig. 90).
+struct ReviewRobotSection {
+  std::string id;                  ///< anchor, e.g. "robot-parallel_jaw_gripper"
+  std::string title;               ///< e.g. "puma560 + parallel_jaw_gripper"
+  std::vector<ReviewFact> facts;
+  std::vector<ReviewImage> images;
+  std::string video;               ///< relative to index.html (empty: none)
+  std::string video_caption;
+};
+
 struct ReviewPage {
   std::string title;               ///< the recording's name
   std::string session_file;        ///< the session's file name (for the editor's hint)
@@ -67,6 +78,7 @@ struct ReviewPage {
   std::vector<std::string> table_header;              ///< the Tables 1–2 classification
   std::vector<std::vector<std::string>> table_rows;
   std::vector<ReviewSubtaskSection> subtasks;
+  std::vector<ReviewRobotSection> robots;  ///< after the subtasks, one per robot planned
   // For the editor.
   int num_frames = 0;
   std::string base_digest;         ///< results digest the editor's export is bound to

@@ -513,6 +513,35 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
         }
       }
     }
+    if (t.plan.feasible) {
+      // Kang §8.7, Fig. 90: the robot's execution, snapshots and (with the replay) a video.
+      const ExecutionMedia media = WriteExecutionMedia(*robot, t, inputs, r, out_dir / folder, options.renderer,
+                                                       options.video, options.video_fps);
+      ReviewRobotSection rs;
+      rs.id = "robot-" + robot->hand_name();
+      rs.title = robot_title;
+      rs.facts.push_back({"Plan", std::to_string(t.plan.points.size()) + " states, " + Fixed(t.plan.duration, 1) +
+                                      " s of motion, " + std::to_string(t.plan.skills.size()) + " skill call(s)"});
+      rs.facts.push_back({"Arm base", "(" + Fixed(t.X_WA.translation().x(), 3) + ", " + Fixed(t.X_WA.translation().y(), 3) +
+                                          ", " + Fixed(t.X_WA.translation().z(), 3) + ") m" +
+                                          (t.arm_placed_automatically ? ", placed automatically" : "") +
+                                          "; hand mounted " + t.mount});
+      if (!media.snapshots.empty()) {
+        result.images.push_back(media.snapshots);
+        std::string times;
+        for (double at : media.snapshot_times) times += (times.empty() ? "" : ", ") + Fixed(at, 1) + " s";
+        rs.images.push_back({folder + "/execution.png", "robot execution snapshots",
+                             "The " + robot_title + " executing the task, per subtask at its grasp, mid-manipulation and "
+                             "release (Kang Fig. 90), one camera; at " + times + " of the plan.", 960});
+      }
+      if (!media.video.empty()) {
+        rs.video = folder + "/execution.webm";
+        rs.video_caption = "The planned execution in real time (" + Fixed(t.plan.duration, 1) + " s, " +
+                           std::to_string(media.video_frames) + " frames at " + Fixed(options.video_fps, 0) +
+                           " fps); held objects ride in the robot hand.";
+      }
+      page.robots.push_back(std::move(rs));
+    }
     if (!images.renderer_note.empty() && drawer.fallback_reason().empty()) {
       page.flags.push_back({ReviewFlagLevel::kInfo, "Robot views drawn by the Embree fallback: " + images.renderer_note, ""});
     }

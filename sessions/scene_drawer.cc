@@ -36,4 +36,17 @@ render::Image JoinSideBySide(const render::Image& left, const render::Image& rig
   return out;
 }
 
+render::Image JoinAbove(const render::Image& top, const render::Image& bottom) {
+  if (top.empty()) return bottom;
+  if (bottom.empty()) return top;
+  const int w = std::max(top.width, bottom.width);
+  const std::uint8_t* bg = top.at(0, 0);
+  render::Image out = render::Image::Make(w, top.height + bottom.height, bg[0], bg[1], bg[2]);
+  for (int y = 0; y < top.height; ++y) std::memcpy(out.at(0, y), top.at(0, y), 3 * static_cast<std::size_t>(top.width));
+  for (int y = 0; y < bottom.height; ++y) {
+    std::memcpy(out.at(0, top.height + y), bottom.at(0, y), 3 * static_cast<std::size_t>(bottom.width));
+  }
+  return out;
+}
+
 }  // namespace pbd

@@ -36,4 +36,8 @@ render::Camera FrameOn(const render::Scene& scene, render::CameraPreset preset, 
 /// the left image's corner).
 render::Image JoinSideBySide(const render::Image& left, const render::Image& right);
 
+/// `top` above `bottom` (widths equalised by padding with the background colour of the top
+/// image's corner; an empty image gives the other).
+render::Image JoinAbove(const render::Image& top, const render::Image& bottom);
+
 }  // namespace pbd

@@ -1,7 +1,12 @@
 #include "sessions/translation_views.h"
 
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
 #include "core/error.h"
 #include "io/file_util.h"
+#include "render/video.h"
 #include "sessions/review.h"
 #include "sessions/robot_scene.h"
 #include "sessions/scene_drawer.h"
@@ -20,6 +25,137 @@ const Eigen::Isometry3d* PoseAt(const Demonstration& demo, int frame, const std:
 }
 
 }  // namespace
+
+ExecutionState CalcExecutionState(const RobotPlan& plan, double t) {
+  PBD_DEMAND(!plan.points.empty());
+  const std::vector<TrajectoryPoint>& p = plan.points;
+  ExecutionState s;
+  if (t <= p.front().t) {
+    s.q_arm = p.front().q_arm;
+    s.q_hand = p.front().q_hand;
+    return s;
+  }
+  const auto it = std::upper_bound(p.begin(), p.end(), t, [](double v, const TrajectoryPoint& q) { return v < q.t; });
+  const std::size_t k = static_cast<std::size_t>(it - p.begin()) - 1;  // p[k].t <= t
+  s.point = static_cast<int>(k);
+  if (k + 1 >= p.size()) {
+    s.q_arm = p.back().q_arm;
+    s.q_hand = p.back().q_hand;
+    return s;
+  }
+  const double u = (t - p[k].t) / (p[k + 1].t - p[k].t);
+  s.q_arm = p[k].q_arm + u * (p[k + 1].q_arm - p[k].q_arm);
+  s.q_hand = p[k].q_hand + u * (p[k + 1].q_hand - p[k].q_hand);
+  return s;
+}
+
+render::Scene MakeExecutionScene(const RobotSystem& robot, const ArmHandSystem& system,
+                                 const TaskTranslation& translation, const ExecutionState& state,
+                                 const Demonstration& demo, const std::vector<LoadedObject>& objects) {
+  const std::vector<TrajectoryPoint>& points = translation.plan.points;
+  PBD_DEMAND(state.point >= 0 && state.point < static_cast<int>(points.size()));
+  // The frame the plan last followed, and whether a subtask holds its object now.
+  int frame = 0;
+  int holding = 0;
+  for (int k = 0; k <= state.point; ++k) {
+    const TrajectoryPoint& p = points[static_cast<std::size_t>(k)];
+    if (p.frame >= 0) frame = p.frame;
+    if (p.phase == "grasp") holding = p.subtask;
+    if (p.phase == "ungrasp" || p.phase == "depart" || p.phase == "pregrasp") holding = 0;
+  }
+  frame = std::clamp(frame, 0, static_cast<int>(demo.frames.size()) - 1);
+  const Eigen::Isometry3d X_WB = CalcHandBasePose(system, state.q_arm);
+  render::Scene scene;
+  for (const LoadedObject& o : objects) {
+    if (o.mesh.triangles.empty()) continue;
+    const Eigen::Isometry3d* X_WO = PoseAt(demo, frame, o.id);
+    std::optional<Eigen::Isometry3d> carried;
+    for (const SubtaskTranslation& st : translation.subtasks) {
+      if (st.subtask != holding || st.object_id != o.id || st.grasp.q.size() == 0) continue;
+      // The grasp in the object's frame, from the recognition frame it was mapped at.
+      const Eigen::Isometry3d* X_WO_grasp = PoseAt(demo, std::clamp(st.grasp_frame, 0, static_cast<int>(demo.frames.size()) - 1), o.id);
+      if (X_WO_grasp != nullptr) carried = X_WB * st.grasp.X_WB.inverse() * *X_WO_grasp;
+    }
+    if (carried) {
+      scene.meshes.push_back(MakeSceneMesh(o.mesh, o.id, *carried, kObjectColor));
+    } else if (X_WO != nullptr) {
+      scene.meshes.push_back(MakeSceneMesh(o.mesh, o.id, *X_WO, kObjectColor));
+    }
+  }
+  const RobotSceneModel arm(robot.arm(), kRobotColor);
+  arm.AddToScene(robot.arm().CalcLinkPoses(state.q_arm, system.X_WA), &scene);
+  const RobotSceneModel hand(robot.hand(), kRobotColor);
+  hand.AddToScene(robot.hand().CalcLinkPoses(state.q_hand, X_WB), &scene);
+  return scene;
+}
+
+ExecutionMedia WriteExecutionMedia(const RobotSystem& robot, const TaskTranslation& translation,
+                                   const PipelineInputs& inputs, const SessionResults& results,
+                                   const std::filesystem::path& out_dir, render::RendererKind renderer, bool video,
+                                   double fps) {
+  ExecutionMedia out;
+  const RobotPlan& plan = translation.plan;
+  if (!plan.feasible || plan.points.empty()) return out;
+  if (!(fps > 0) || !std::isfinite(fps)) throw InputError("execution video: fps: expected a number > 0, got " + FormatNumber(fps));
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir.string() + ": cannot create the folder: " + ec.message());
+  const Demonstration demo = MakeDemonstrationWithObjectMotion(inputs.demo, results);
+  const ArmHandSystem system = robot.MakeArmHandSystem(translation.X_WA, translation.mount_index);
+  SceneDrawer drawer(renderer, 1);
+  // The snapshot instants: per subtask its first grasp point, the middle of its manipulation and
+  // its first ungrasp point.
+  for (const SubtaskTranslation& st : translation.subtasks) {
+    std::vector<double> manipulation;
+    double grasp = -1, release = -1;
+    for (const TrajectoryPoint& p : plan.points) {
+      if (p.subtask != st.subtask) continue;
+      if (p.phase == "grasp" && grasp < 0) grasp = p.t;
+      if (p.phase == "manipulation" || p.phase == "skill") manipulation.push_back(p.t);
+      if (p.phase == "ungrasp" && release < 0) release = p.t;
+    }
+    if (grasp >= 0) out.snapshot_times.push_back(grasp);
+    if (!manipulation.empty()) out.snapshot_times.push_back(manipulation[manipulation.size() / 2]);
+    if (release >= 0) out.snapshot_times.push_back(release);
+  }
+  // One camera for everything: framing the robot at the plan's start, its snapshots and its end.
+  render::Scene all;
+  std::vector<double> framing = out.snapshot_times;
+  framing.push_back(plan.points.front().t);
+  framing.push_back(plan.points.back().t);
+  for (double t : framing) {
+    const render::Scene s = MakeExecutionScene(robot, system, translation, CalcExecutionState(plan, t), demo, inputs.objects);
+    all.meshes.insert(all.meshes.end(), s.meshes.begin(), s.meshes.end());
+    all.capsules.insert(all.capsules.end(), s.capsules.begin(), s.capsules.end());
+  }
+  const render::Camera camera = FrameOn(all, render::CameraPreset::kIso, 4.0 / 3.0, 1.02);
+  render::Image grid, row;
+  for (std::size_t i = 0; i < out.snapshot_times.size(); ++i) {
+    const render::Scene s =
+        MakeExecutionScene(robot, system, translation, CalcExecutionState(plan, out.snapshot_times[i]), demo, inputs.objects);
+    row = JoinSideBySide(row, drawer.Draw(s, camera, 320, 240));
+    if (row.width >= 3 * 320 || i + 1 == out.snapshot_times.size()) {
+      grid = JoinAbove(grid, row);
+      row = render::Image();
+    }
+  }
+  if (!grid.empty()) {
+    out.snapshots = out_dir / "execution.png";
+    render::SaveImagePng(grid, out.snapshots);
+  }
+  if (video) {
+    const render::Camera wide = FrameOn(all, render::CameraPreset::kIso, 640.0 / 360.0, 1.02);
+    out.video = out_dir / "execution.webm";
+    auto writer = render::VideoWriter::Make(out.video, fps, 640, 360);
+    const int count = static_cast<int>(std::floor(plan.points.back().t * fps)) + 1;
+    for (int i = 0; i < count; ++i) {
+      const render::Scene s = MakeExecutionScene(robot, system, translation, CalcExecutionState(plan, i / fps), demo, inputs.objects);
+      writer->Write(drawer.Draw(s, wide, 640, 360));
+    }
+    out.video_frames = writer->Close();
+  }
+  return out;
+}
 
 render::Scene MakeRobotGraspScene(const RobotSystem& robot, const MappedGrasp& grasp, const LoadedObject& object,
                                   const Eigen::Isometry3d& X_WO) {

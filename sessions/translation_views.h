@@ -37,4 +37,37 @@ TranslationImages WriteTranslationImages(const RobotSystem& robot, const TaskTra
                                          const PipelineInputs& inputs, const SessionResults& results,
                                          const std::filesystem::path& out_dir, render::RendererKind renderer);
 
+/// The plan's state at time t (s, clamped to the plan): joint positions interpolated linearly
+/// between the trajectory points around t; `point` the index of the point at or before t.
+/// PBD_DEMAND: a plan with points.
+struct ExecutionState {
+  Eigen::VectorXd q_arm, q_hand;
+  int point = 0;
+};
+ExecutionState CalcExecutionState(const RobotPlan& plan, double t);
+
+/// The arm and hand at `state` of `translation`'s plan among the objects (Kang §8.7, Fig. 90): the
+/// object a subtask holds — from its "grasp" point to its "ungrasp" point — carried by the robot
+/// hand at the mapped grasp's offset, every other object where the recording has it at the frame
+/// the plan last followed (the first frame before any).
+render::Scene MakeExecutionScene(const RobotSystem& robot, const ArmHandSystem& system,
+                                 const TaskTranslation& translation, const ExecutionState& state,
+                                 const Demonstration& demo, const std::vector<LoadedObject>& objects);
+
+struct ExecutionMedia {
+  std::filesystem::path snapshots;  ///< execution.png
+  std::vector<double> snapshot_times;  ///< s on the plan's clock, left to right
+  std::filesystem::path video;      ///< execution.webm, when written
+  int video_frames = 0;
+};
+
+/// For a feasible plan, into `out_dir`: `execution.png`, snapshots of the robot's execution from
+/// one fixed camera (Fig. 90) — per subtask at its grasp, mid-manipulation and release, three to a
+/// row, 320 × 240 each — and, with `video`, `execution.webm`, the whole plan in real time at `fps`.
+/// An infeasible plan writes nothing (empty result).
+ExecutionMedia WriteExecutionMedia(const RobotSystem& robot, const TaskTranslation& translation,
+                                   const PipelineInputs& inputs, const SessionResults& results,
+                                   const std::filesystem::path& out_dir, render::RendererKind renderer, bool video,
+                                   double fps);
+
 }  // namespace pbd

@@ -125,8 +125,6 @@ const exported = path.join(scratch, 'overrides.json');
 await download.saveAs(exported);
 const textarea = await page.inputValue('#overrides-output');
 check(textarea === fs.readFileSync(exported, 'utf8'), 'downloaded overrides equal the shown text');
-await context.close();
-fs.rmSync(profile, { recursive: true, force: true });
 
 const overrides = validate('overrides', exported);
 check(overrides.base_digest === session0.results.digest, 'the export is bound to the reviewed results');
@@ -181,6 +179,30 @@ check(robotCommands.robot !== null && robotCommands.robot.feasible && robotComma
   `robot block with ${robotCommands.robot ? robotCommands.robot.trajectory.length : 0} trajectory points`);
 const csvLines = fs.readFileSync(path.join(scratch, 'pick.commands.csv'), 'utf8').trim().split('\n');
 check(csvLines.length === robotCommands.robot.trajectory.length + 1, 'the CSV has one row per trajectory point');
+
+// The report with a robot (Kang Fig. 90): its section, the execution snapshots and the video.
+run('review', 'pick.session.json', '-o', 'pick-report', '--robot', 'utah_mit_hand');
+consoleErrors.length = 0;
+await page.goto(pathToFileURL(path.join(scratch, 'pick-report', 'index.html')).href, { waitUntil: 'load' });
+await page.evaluate(async () => {
+  for (const img of document.images) img.loading = 'eager';
+  await Promise.all([...document.images].map((img) => img.decode().catch(() => null)));
+});
+const robotImages = await page.evaluate(() => [...document.images].map((img) => ({ src: img.getAttribute('src'), w: img.naturalWidth })));
+check(robotImages.some((im) => im.src === 'robot_utah_mit_hand/execution.png' && im.w === 960), 'execution snapshots shown');
+for (const im of robotImages) check(im.w > 0, `image ${im.src} loaded`);
+const execution = await page.evaluate(async () => {
+  const v = document.querySelector('#robot-utah_mit_hand video');
+  if (!v) return null;
+  if (v.readyState < 1) await new Promise((ok) => { v.addEventListener('loadedmetadata', ok, { once: true }); v.addEventListener('error', ok, { once: true }); v.load(); });
+  return { w: v.videoWidth, h: v.videoHeight, d: v.duration, error: v.error ? v.error.code : 0 };
+});
+const robotPlan = JSON.parse(fs.readFileSync(path.join(scratch, 'pick-report', 'robot_utah_mit_hand', 'plan.json'), 'utf8'));
+check(execution !== null && execution.error === 0 && execution.w === 640 && Math.abs(execution.d - robotPlan.robot.duration_s) < 0.5,
+      `execution video plays for the plan's ${robotPlan.robot.duration_s.toFixed(1)} s: ${JSON.stringify(execution)}`);
+check(consoleErrors.length === 0, `no console errors in the robot report${consoleErrors.length ? ': ' + consoleErrors.join(' | ') : ''}`);
+await context.close();
+fs.rmSync(profile, { recursive: true, force: true });
 
 console.log(failures === 0 ? 'all browser checks passed' : `${failures} browser check(s) failed`);
 process.exit(failures === 0 ? 0 : 1);

@@ -10,7 +10,9 @@
 #include "core/robot_collision.h"
 #include "io/commands_json.h"
 #include "sessions/batch.h"
+#include "render/image.h"
 #include "sessions/review.h"
+#include "sessions/translation_views.h"
 #include "sessions/workflow.h"
 #include "tests/test_support.h"
 
@@ -231,6 +233,17 @@ TEST_F(TranslationTest, ReviewAndBatchWithRobots) {
   EXPECT_THAT(html, HasSubstr("Robot plan for puma560 + parallel_jaw_gripper is infeasible"));
   EXPECT_TRUE(std::filesystem::exists(dir_ / "report/robot_utah_mit_hand/subtask_1_robot.png"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "report/robot_parallel_jaw_gripper/subtask_1_robot.png"));
+  // Kang Fig. 90: the feasible robot's execution — snapshots at the grasp, mid-manipulation and the
+  // release, 320 × 240 each in one row; no video without the replay; nothing for the infeasible one.
+  EXPECT_THAT(html, HasSubstr("Robot execution — puma560 + utah_mit_hand"));
+  EXPECT_THAT(html, HasSubstr("href=\"#robot-utah_mit_hand\""));
+  EXPECT_THAT(html, HasSubstr("robot_utah_mit_hand/execution.png"));
+  EXPECT_THAT(html, ::testing::Not(HasSubstr("Robot execution — puma560 + parallel_jaw_gripper")));
+  const render::Image snapshots = render::LoadImageFile(dir_ / "report/robot_utah_mit_hand/execution.png");
+  EXPECT_EQ(snapshots.width, 3 * 320);
+  EXPECT_EQ(snapshots.height, 240);
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "report/robot_utah_mit_hand/execution.webm"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "report/robot_parallel_jaw_gripper/execution.png"));
 
   // The session as an input (reviewed as is); two robots side by side in the index.
   BatchOptions batch;
@@ -253,6 +266,30 @@ TEST_F(TranslationTest, ReviewAndBatchWithRobots) {
   EXPECT_THAT(index2, ::testing::Not(HasSubstr("parallel_jaw_gripper")));
 }
 
+
+TEST(ExecutionStateTest, InterpolatesBetweenTrajectoryPoints) {
+  RobotPlan plan;
+  for (int k = 0; k < 3; ++k) {
+    TrajectoryPoint p;
+    p.t = k * 2.0;
+    p.q_arm = Eigen::VectorXd::Constant(2, k * 1.0);
+    p.q_hand = Eigen::VectorXd::Constant(1, -k * 0.5);
+    plan.points.push_back(p);
+  }
+  const ExecutionState mid = CalcExecutionState(plan, 3.0);
+  EXPECT_EQ(mid.point, 1);
+  EXPECT_NEAR(mid.q_arm[0], 1.5, 1e-12);
+  EXPECT_NEAR(mid.q_hand[0], -0.75, 1e-12);
+  const ExecutionState before = CalcExecutionState(plan, -1.0);
+  EXPECT_EQ(before.point, 0);
+  EXPECT_NEAR(before.q_arm[1], 0.0, 1e-12);
+  const ExecutionState after = CalcExecutionState(plan, 9.0);
+  EXPECT_EQ(after.point, 2);
+  EXPECT_NEAR(after.q_arm[0], 2.0, 1e-12);
+  const ExecutionState at = CalcExecutionState(plan, 2.0);
+  EXPECT_EQ(at.point, 1);
+  EXPECT_NEAR(at.q_arm[0], 1.0, 1e-12);
+}
 
 TEST(RobotPlanSummaryTest, BadFilesAreClearErrors) {
   const std::filesystem::path dir = testing::MakeTempDir("robot_plan_summary");
