@@ -119,6 +119,52 @@ render::Scene MakeContactWebScene(const Demonstration& demo, const SubtaskResult
   return web;
 }
 
+render::Scene MakeObjectMotionScene(const Demonstration& demo, const SubtaskResult& subtask,
+                                    const std::vector<LoadedObject>& objects, int count, std::vector<int>* frames) {
+  PBD_DEMAND(count >= 2);
+  render::Scene scene;
+  frames->clear();
+  const int n = static_cast<int>(demo.frames.size());
+  const int g = std::clamp(subtask.grasp_frame, 0, n - 1), u = std::clamp(subtask.ungrasp_frame, 0, n - 1);
+  auto pose_of = [&](int frame, const std::string& id) -> const Eigen::Isometry3d* {
+    for (const ObjectPose& p : demo.frames[static_cast<std::size_t>(frame)].objects) {
+      if (p.object_id == id) return &p.X_WO;
+    }
+    return nullptr;
+  };
+  const LoadedObject* held = nullptr;
+  for (const LoadedObject& o : objects) {
+    if (o.id == subtask.object.id && !o.mesh.triangles.empty()) held = &o;
+  }
+  if (held == nullptr || u <= g) return scene;
+  for (const LoadedObject& o : objects) {
+    if (&o == held || o.mesh.triangles.empty()) continue;
+    if (const Eigen::Isometry3d* X = pose_of(g, o.id)) scene.meshes.push_back(MakeSceneMesh(o.mesh, o.id, *X, {0.82f, 0.83f, 0.85f, 1.0f}));
+  }
+  const int shown = std::min(count, u - g + 1);
+  const render::Rgba light{0.78f, 0.86f, 0.96f, 1.0f}, deep{0.12f, 0.32f, 0.66f, 1.0f};
+  for (int i = 0; i < shown; ++i) {
+    const int frame = g + static_cast<int>(std::lround(static_cast<double>(i) * (u - g) / (shown - 1)));
+    const Eigen::Isometry3d* X = pose_of(frame, held->id);
+    if (X == nullptr) continue;
+    const float a = static_cast<float>(i) / static_cast<float>(shown - 1);
+    render::Rgba c = light;
+    for (int k = 0; k < 3; ++k) c[static_cast<std::size_t>(k)] += a * (deep[static_cast<std::size_t>(k)] - light[static_cast<std::size_t>(k)]);
+    scene.meshes.push_back(MakeSceneMesh(held->mesh, held->id + "@" + std::to_string(frame), *X, c));
+    scene.points.push_back({X->translation(), 0.004, {0.85f, 0.35f, 0.1f, 1.0f}});
+    frames->push_back(frame);
+  }
+  const Eigen::Isometry3d* previous = nullptr;
+  for (int f = g; f <= u; ++f) {
+    const Eigen::Isometry3d* X = pose_of(f, held->id);
+    if (X != nullptr && previous != nullptr) {
+      scene.lines.push_back({previous->translation(), X->translation(), 2.5f, {0.85f, 0.35f, 0.1f, 1.0f}});
+    }
+    if (X != nullptr) previous = X;
+  }
+  return scene;
+}
+
 Demonstration MakeDemonstrationWithObjectMotion(const Demonstration& demo, const SessionResults& results) {
   Demonstration out = demo;
   const int n = static_cast<int>(demo.frames.size());
@@ -434,6 +480,20 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
                             "Contact web at frame " + std::to_string(s.grasp->frame) +
                                 " (Kang §5.4.1): contacts coloured by virtual finger (VF1 red, VF2 blue, VF3 green), "
                                 "the palm point larger, object normals teal, the hand as its bone axes.", 480});
+    }
+    // The object's motion over the manipulation (Kang §6.3.2, Figs. 63/85).
+    {
+      std::vector<int> motion_frames;
+      const render::Scene motion = MakeObjectMotionScene(demo, s, objects, 5, &motion_frames);
+      if (!motion_frames.empty()) {
+        save(drawer.Draw(motion, FrameOn(motion, render::CameraPreset::kIso, aspect, 1.08), 640, 480),
+             tag + "_object_motion.png");
+        std::string shown;
+        for (int f : motion_frames) shown += (shown.empty() ? "" : ", ") + std::to_string(f);
+        sec.images.push_back({tag + "_object_motion.png", "object motion",
+                              "The " + s.object.id + "'s motion from the grasp to the ungrasp (Kang §6.3.2, Fig. 85): at frames " +
+                                  shown + ", light to deep blue as time goes on; its path orange.", 480});
+      }
     }
     // Key frames of the subtask: mid-reach, mid-manipulation, the release.
     const int reach_start = s.subtask == 1 ? 0 : r.subtasks[s.subtask - 2].ungrasp_frame;

@@ -54,6 +54,15 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
 render::Scene MakeContactWebScene(const Demonstration& demo, const SubtaskResult& subtask,
                                   const std::vector<LoadedObject>& objects);
 
+/// The object motion of one subtask (Kang §6.3.2; the tracked-object views of Figs. 63 and 85):
+/// its object at `count` frames evenly spaced from the grasp to the ungrasp frame, shaded from a
+/// light to a deep blue as time goes on, the path of its origin over every frame between as a line
+/// (dots at the frames shown), and the other objects at the grasp frame in light grey. The frames
+/// shown go to `frames`. Empty when the subtask grasps no object of `objects`. `demo` should carry
+/// the object motion (MakeDemonstrationWithObjectMotion). PBD_DEMAND: count ≥ 2.
+render::Scene MakeObjectMotionScene(const Demonstration& demo, const SubtaskResult& subtask,
+                                    const std::vector<LoadedObject>& objects, int count, std::vector<int>* frames);
+
 /// The demonstration with every object's pose filled in at every frame from the results: tracked
 /// poses kept; otherwise the pose before the task, carried with the hand from each grasp to its
 /// ungrasp (Kang §6.3.2) and left at the release pose after it.
