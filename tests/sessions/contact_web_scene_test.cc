@@ -9,27 +9,15 @@
 #include "sessions/pipeline.h"
 #include "sessions/review.h"
 #include "tests/render/golden.h"
+#include "tests/sessions/analysed_recording.h"
 #include "tests/test_support.h"
 
 namespace pbd {
 namespace {
 
-struct Fixture {
-  PipelineInputs inputs;
-  SessionResults results;
-  Demonstration demo;
-};
+using Fixture = testing::AnalysedRecording;
 
-const Fixture& Bundled() {
-  static const Fixture f = [] {
-    Fixture x;
-    x.inputs = LoadPipelineInputs(testing::AssetDir() / "recordings" / "pick_and_place_cylinder.json");
-    x.results = RunPipeline(x.inputs, {}, {}, PbdVersion());
-    x.demo = MakeDemonstrationWithObjectMotion(x.inputs.demo, x.results);
-    return x;
-  }();
-  return f;
-}
+const Fixture& Bundled() { return testing::AnalyseBundledRecording("pick_and_place_cylinder"); }
 
 TEST(ContactWebSceneTest, OnePointPerContactColouredByVirtualFinger) {
   const Fixture& f = Bundled();

@@ -8,27 +8,15 @@
 #include "sessions/pipeline.h"
 #include "sessions/review.h"
 #include "tests/render/golden.h"
+#include "tests/sessions/analysed_recording.h"
 #include "tests/test_support.h"
 
 namespace pbd {
 namespace {
 
-struct Fixture {
-  PipelineInputs inputs;
-  SessionResults results;
-  Demonstration demo;
-};
+using Fixture = testing::AnalysedRecording;
 
-const Fixture& Chapter8() {
-  static const Fixture f = [] {
-    Fixture x;
-    x.inputs = LoadPipelineInputs(testing::AssetDir() / "recordings" / "chapter8_peg_insertion.json");
-    x.results = RunPipeline(x.inputs, {}, {}, PbdVersion());
-    x.demo = MakeDemonstrationWithObjectMotion(x.inputs.demo, x.results);
-    return x;
-  }();
-  return f;
-}
+const Fixture& Chapter8() { return testing::AnalyseBundledRecording("chapter8_peg_insertion"); }
 
 TEST(ObjectMotionSceneTest, TheObjectAtEvenlySpacedFramesLightToDeepWithItsPath) {
   const Fixture& f = Chapter8();
