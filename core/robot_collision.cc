@@ -318,6 +318,20 @@ RobotCollisionModel RobotCollisionModel::Make(const RobotModel& model) {
       }
     }
   }
+  if (!hand.fingers.empty()) {
+    // Pairs in contact at the lower, mid and upper postures alike touch by construction.
+    const Eigen::VectorXd postures[3] = {model.LowerLimits(), model.MidPositions(), model.UpperLimits()};
+    std::vector<std::pair<int, int>> always = FindFingerCollisions(cm.Pose(Eigen::Isometry3d::Identity(), postures[0]));
+    for (int k = 1; k < 3 && !always.empty(); ++k) {
+      const std::vector<std::pair<int, int>> now = FindFingerCollisions(cm.Pose(Eigen::Isometry3d::Identity(), postures[k]));
+      std::vector<std::pair<int, int>> kept;
+      for (const auto& pair : always) {
+        if (std::find(now.begin(), now.end(), pair) != now.end()) kept.push_back(pair);
+      }
+      always = std::move(kept);
+    }
+    cm.ignored_pairs_ = std::move(always);
+  }
   return cm;
 }
 
@@ -325,6 +339,7 @@ PosedRobotHand RobotCollisionModel::Pose(const Eigen::Isometry3d& X_WB, const Ei
   PosedRobotHand posed;
   posed.X_WL = model_->CalcLinkPoses(q, X_WB);
   posed.links = links_;
+  posed.ignored_pairs = ignored_pairs_;
   UpdateShapes(&posed);
   return posed;
 }
@@ -436,6 +451,8 @@ bool CheckFingerLinkCollides(const PosedRobotHand& posed, int link, double margi
   const std::vector<FingerSegment> sa_all = FingerTestSegments(a);
   for (const LinkCollisionShapes& b : posed.links) {
     if (b.role != RobotLinkRole::kFinger || b.finger == a.finger) continue;
+    const std::pair<int, int> pair = std::minmax(link, b.link);
+    if (std::find(posed.ignored_pairs.begin(), posed.ignored_pairs.end(), pair) != posed.ignored_pairs.end()) continue;
     for (const FingerSegment& sa : sa_all)
       for (const FingerSegment& sb : FingerTestSegments(b))
         if (CheckSegmentsCollide(sa, sb, margin)) return true;
@@ -452,6 +469,7 @@ std::vector<std::pair<int, int>> FindFingerCollisions(const PosedRobotHand& pose
     for (int j = i + 1; j < n; ++j) {
       const LinkCollisionShapes& b = posed.links[j];
       if (b.role != RobotLinkRole::kFinger || b.finger == a.finger) continue;
+      if (std::find(posed.ignored_pairs.begin(), posed.ignored_pairs.end(), std::make_pair(i, j)) != posed.ignored_pairs.end()) continue;
       bool hit = false;
       for (const FingerSegment& sa : FingerTestSegments(a))
         for (const FingerSegment& sb : FingerTestSegments(b))

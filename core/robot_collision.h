@@ -76,6 +76,10 @@ struct LinkCollisionShapes {
 struct PosedRobotHand {
   std::vector<Eigen::Isometry3d> X_WL;
   std::vector<LinkCollisionShapes> links;
+  /// Link pairs (i < j) of two fingers that FindFingerCollisions skips: those in contact at the
+  /// hand's lower, mid and upper postures alike — touching by construction (neighbouring finger
+  /// bases of a compact hand), as an SRDF's "adjacent" disabled collisions.
+  std::vector<std::pair<int, int>> ignored_pairs;
 };
 
 /// Proximity of one link to the object, in W.
@@ -114,7 +118,11 @@ class RobotCollisionModel {
   /// box → 8 corners; cylinder → circumscribed 12-gon prism (capsule: spanning the caps); sphere →
   /// circumscribed cube; mesh → the box of its vertices along their principal axes. Links without
   /// geometry have no shapes. A model without a hand declaration (an arm) has only kOther links.
+  /// Finger link pairs that collide at the lower, mid and upper postures alike are recorded as
+  /// touching by construction (PosedRobotHand::ignored_pairs).
   static RobotCollisionModel Make(const RobotModel& model);
+  /// The pairs FindFingerCollisions skips (PosedRobotHand::ignored_pairs).
+  const std::vector<std::pair<int, int>>& ignored_pairs() const { return ignored_pairs_; }
 
   const RobotModel& model() const { return *model_; }
   const std::vector<LinkCollisionShapes>& links() const { return links_; }
@@ -127,6 +135,7 @@ class RobotCollisionModel {
  private:
   const RobotModel* model_ = nullptr;
   std::vector<LinkCollisionShapes> links_;
+  std::vector<std::pair<int, int>> ignored_pairs_;
 };
 
 /// Kang §7.6: proximity of a posed link to the object mesh at X_WO (segments: exact capsule

@@ -319,6 +319,27 @@ TEST(RobotCollisionTest, FingerCollisionsBetweenFingersOnly) {
   EXPECT_FALSE(CheckFingerLinkCollides(posed, model.FindLink("palm")));
 }
 
+TEST(RobotCollisionTest, PairsTouchingAtEveryPostureAreSkipped) {
+  // f2 moved onto f1's proximal link in the model itself: in contact at the lower, mid and upper
+  // postures alike, so touching by construction — recorded and skipped.
+  RobotModel model = MakeTestHand();
+  std::vector<RobotLink> links = model.links();
+  std::vector<RobotJoint> joints = model.joints();
+  for (RobotJoint& j : joints) {
+    if (j.name == "j3") j.X_PJ = Eigen::Translation3d(0.05, 0, 0.01);  // f2 beside f1's base
+  }
+  const RobotModel touching = RobotModel::Make("touching", links, joints, *model.hand(), std::nullopt, "touching");
+  const RobotCollisionModel cm = RobotCollisionModel::Make(touching);
+  const int a = touching.FindLink("f1_proximal"), b = touching.FindLink("f2");
+  ASSERT_EQ(cm.ignored_pairs().size(), 1u);
+  EXPECT_EQ(cm.ignored_pairs()[0], std::make_pair(std::min(a, b), std::max(a, b)));
+  const PosedRobotHand posed = cm.Pose(Eigen::Isometry3d::Identity(), Eigen::VectorXd::Constant(1, 0.7));
+  EXPECT_TRUE(FindFingerCollisions(posed).empty());
+  EXPECT_FALSE(CheckFingerLinkCollides(posed, b));
+  // The test hand's fingers apart at rest: nothing recorded, a collision made by moving is found.
+  EXPECT_TRUE(RobotCollisionModel::Make(model).ignored_pairs().empty());
+}
+
 TEST(RobotCollisionTest, AnArmHasOnlyOtherLinks) {
   // A model without a hand declaration (an arm, for the planner's clearance checks): every link
   // is kOther, its cylinders segments, its boxes polyhedra.

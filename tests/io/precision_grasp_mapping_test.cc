@@ -1,7 +1,7 @@
 // Kang §7.8 on the bundled hands (assets/robots): the fingertip precision grasp of Fig. 78 (thumb
-// against index + middle on a block) for the Utah/MIT and Salisbury layouts, and the Chapter 8
+// against index + middle on a block) for the Utah/MIT and Salisbury layouts and the gripper, the Chapter 8
 // grasps of §8.5 — the peg's five-fingered prismatic grasp (Fig. 89) and the receptacle's
-// four-fingered disc grasp (Fig. 88) — for both hands and the gripper.
+// four-fingered disc grasp (Fig. 88) — for both hands and the gripper, and Fig. 78 on the third-party hands.
 #include <cmath>
 #include <set>
 #include <string>
@@ -125,6 +125,19 @@ TEST(PrecisionGraspMappingTest, SalisburyFingertipPrecisionGraspOfABlock) {
   ExpectAcceptableGrasp(hand, scene, r, 3);
 }
 
+TEST(PrecisionGraspMappingTest, ParallelJawGripperFingertipPrecisionGraspOfABlock) {
+  // The gripper plays the thumb with one jaw and index + middle with the other: an antipodal pair
+  // across the block's 3 cm (soft-finger contacts give ε > 0).
+  const RobotModel hand = LoadRobot(testing::AssetDir() / "robots" / "parallel_jaw_gripper.robot.json");
+  const Scene scene = MakeScene(MakeBox(0.06, 0.03, 0.06), ObjectPose());
+  const FunctionalMapping mapping = MapGrasp(hand, {{1}, {2, 3}});
+  const PrecisionGraspResult r = CalcPrecisionGrasp(hand, mapping, BlockPinch(scene), scene.object, scene.points,
+                                                    scene.X_WO, Eigen::Vector3d(0, 0, 0.03));
+  ExpectAcceptableGrasp(hand, scene, r, 2);
+  ASSERT_EQ(r.grasp.contacts.size(), 2u);
+  EXPECT_LT(r.grasp.contacts[0].n_W.dot(r.grasp.contacts[1].n_W), -0.96);  // within 15° of opposite
+}
+
 // Fig. 89: the peg (Ø 2.5 cm, 9 cm) upright, the thumb on one side, the four fingers spread along
 // its axis on the other (the hand approaches from the side): the five-fingered prismatic grasp
 // {(1)(2345)} of §8.5.
@@ -188,6 +201,52 @@ TEST_P(Chapter8MappingTest, ReceptacleFourFingeredDisc) {
 
 INSTANTIATE_TEST_SUITE_P(BundledHands, Chapter8MappingTest,
                          ::testing::Values("utah_mit_hand", "salisbury_hand", "parallel_jaw_gripper"));
+
+// The third-party hands and grippers of ../shared/data/robots (their declarations in
+// assets/robots/third_party) on the Fig. 78 fingertip precision grasp of the block: thumb against
+// index + middle ({(1)(23)}; a two-fingered gripper plays it with its two jaws). The Barrett hand
+// maps it with every acceptance check; the others do not yet, and say why in one line (the notes:
+// the Allegro's index and middle meet, the D'Claw's, Franka's and Robotiq's links and the Shadow
+// thumb's distal pass into the block — their declared tip points and radii vs their pad shapes).
+struct ThirdPartyHand {
+  const char* robot_file;
+  const char* shared;  // what PBD_REQUIRE_SHARED_DATA checks
+  const char* reason;  // nullptr: maps; else what the infeasible result says
+};
+
+class ThirdPartyPrecisionMappingTest : public ::testing::TestWithParam<ThirdPartyHand> {};
+
+TEST_P(ThirdPartyPrecisionMappingTest, MapsTheFig78BlockPinch) {
+  PBD_REQUIRE_SHARED_DATA(GetParam().shared);
+  RobotLoadOptions options;
+  options.shared_data_dir = testing::SharedDataDir();
+  const RobotModel hand = LoadRobot(testing::AssetDir() / "robots" / "third_party" / GetParam().robot_file, options);
+  const Scene scene = MakeScene(MakeBox(0.06, 0.03, 0.06), ObjectPose());
+  const std::vector<std::vector<int>> vfs = {{1}, {2, 3}};
+  const PrecisionGraspResult r = CalcPrecisionGrasp(hand, MapGrasp(hand, vfs), BlockPinch(scene), scene.object,
+                                                    scene.points, scene.X_WO, Eigen::Vector3d(0, 0, 0.03));
+  if (GetParam().reason == nullptr) {
+    ExpectAcceptableGrasp(hand, scene, r, ContactFingers(hand, vfs));
+  } else {
+    EXPECT_FALSE(r.grasp.feasible);
+    EXPECT_THAT(r.grasp.reason, ::testing::HasSubstr(GetParam().reason));
+    EXPECT_EQ(r.grasp.reason.find('\n'), std::string::npos);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SharedHands, ThirdPartyPrecisionMappingTest,
+    ::testing::Values(
+        ThirdPartyHand{"allegro_right.robot.json", "robots/allegro_hand/right_hand.xml", "of two fingers collide"},
+        ThirdPartyHand{"barrett.robot.json", "robots/barrett_hand/bhand_model.urdf", nullptr},
+        ThirdPartyHand{"dclaw.robot.json", "robots/dclaw_gripper/dclaw_gripper.urdf", "penetrates the object"},
+        ThirdPartyHand{"franka_hand.robot.json", "robots/franka_hand/hand.xml", "penetrates the object"},
+        ThirdPartyHand{"robotiq_2f85.robot.json", "robots/robotiq_2f85/2f85.xml", "penetrates the object"},
+        ThirdPartyHand{"shadow_right.robot.json", "robots/shadow_hand/right_hand.xml", "penetrates the object"}),
+    [](const ::testing::TestParamInfo<ThirdPartyHand>& info) {
+      std::string name = info.param.robot_file;
+      return name.substr(0, name.find('.'));
+    });
 
 }  // namespace
 }  // namespace pbd
