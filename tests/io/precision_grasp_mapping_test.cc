@@ -107,35 +107,44 @@ Eigen::Isometry3d ObjectPose() {
   return X;
 }
 
+// Fig. 78 on a bundled hand: the block pinch {(1)(23)} of the block at ObjectPose.
+struct BlockPinchCase {
+  RobotModel hand;
+  Scene scene;
+  PrecisionGraspResult result;
+  std::size_t contact_fingers = 0;
+};
+
+BlockPinchCase MapBlockPinch(const std::string& robot_file) {
+  BlockPinchCase c{LoadRobot(testing::AssetDir() / "robots" / robot_file), MakeScene(MakeBox(0.06, 0.03, 0.06), ObjectPose()),
+                   {}, 0};
+  const FunctionalMapping mapping = MapGrasp(c.hand, {{1}, {2, 3}});
+  c.result = CalcPrecisionGrasp(c.hand, mapping, BlockPinch(c.scene), c.scene.object, c.scene.points, c.scene.X_WO,
+                                Eigen::Vector3d(0, 0, 0.03));
+  std::set<int> fingers;
+  for (const VirtualFingerAssignment& a : mapping.assignments) fingers.insert(a.robot_fingers.begin(), a.robot_fingers.end());
+  c.contact_fingers = fingers.size();
+  return c;
+}
+
 TEST(PrecisionGraspMappingTest, UtahMitFingertipPrecisionGraspOfABlock) {
-  const RobotModel hand = LoadRobot(testing::AssetDir() / "robots" / "utah_mit_hand.robot.json");
-  const Scene scene = MakeScene(MakeBox(0.06, 0.03, 0.06), ObjectPose());
-  const FunctionalMapping mapping = MapGrasp(hand, {{1}, {2, 3}});
-  const PrecisionGraspResult r = CalcPrecisionGrasp(hand, mapping, BlockPinch(scene), scene.object, scene.points,
-                                                    scene.X_WO, Eigen::Vector3d(0, 0, 0.03));
-  ExpectAcceptableGrasp(hand, scene, r, mapping.assignments[1].robot_fingers.size() + 1);
+  const BlockPinchCase c = MapBlockPinch("utah_mit_hand.robot.json");
+  EXPECT_EQ(c.contact_fingers, 3u);
+  ExpectAcceptableGrasp(c.hand, c.scene, c.result, c.contact_fingers);
 }
 
 TEST(PrecisionGraspMappingTest, SalisburyFingertipPrecisionGraspOfABlock) {
-  const RobotModel hand = LoadRobot(testing::AssetDir() / "robots" / "salisbury_hand.robot.json");
-  const Scene scene = MakeScene(MakeBox(0.06, 0.03, 0.06), ObjectPose());
-  const FunctionalMapping mapping = MapGrasp(hand, {{1}, {2, 3}});
-  const PrecisionGraspResult r = CalcPrecisionGrasp(hand, mapping, BlockPinch(scene), scene.object, scene.points,
-                                                    scene.X_WO, Eigen::Vector3d(0, 0, 0.03));
-  ExpectAcceptableGrasp(hand, scene, r, 3);
+  const BlockPinchCase c = MapBlockPinch("salisbury_hand.robot.json");
+  ExpectAcceptableGrasp(c.hand, c.scene, c.result, 3);
 }
 
 TEST(PrecisionGraspMappingTest, ParallelJawGripperFingertipPrecisionGraspOfABlock) {
   // The gripper plays the thumb with one jaw and index + middle with the other: an antipodal pair
   // across the block's 3 cm (soft-finger contacts give ε > 0).
-  const RobotModel hand = LoadRobot(testing::AssetDir() / "robots" / "parallel_jaw_gripper.robot.json");
-  const Scene scene = MakeScene(MakeBox(0.06, 0.03, 0.06), ObjectPose());
-  const FunctionalMapping mapping = MapGrasp(hand, {{1}, {2, 3}});
-  const PrecisionGraspResult r = CalcPrecisionGrasp(hand, mapping, BlockPinch(scene), scene.object, scene.points,
-                                                    scene.X_WO, Eigen::Vector3d(0, 0, 0.03));
-  ExpectAcceptableGrasp(hand, scene, r, 2);
-  ASSERT_EQ(r.grasp.contacts.size(), 2u);
-  EXPECT_LT(r.grasp.contacts[0].n_W.dot(r.grasp.contacts[1].n_W), -0.96);  // within 15° of opposite
+  const BlockPinchCase c = MapBlockPinch("parallel_jaw_gripper.robot.json");
+  ExpectAcceptableGrasp(c.hand, c.scene, c.result, 2);
+  ASSERT_EQ(c.result.grasp.contacts.size(), 2u);
+  EXPECT_LT(c.result.grasp.contacts[0].n_W.dot(c.result.grasp.contacts[1].n_W), -0.96);  // within 15° of opposite
 }
 
 // Fig. 89: the peg (Ø 2.5 cm, 9 cm) upright, the thumb on one side, the four fingers spread along
