@@ -280,7 +280,7 @@ FingertipGrasp SolveFingertipGrasp(const HandModel& model, const CollisionObject
   Eigen::Isometry3d X_best = X_fit;
   int evaluations = 1;
   // Nelder–Mead (NLopt) on the penalty over the hand pose, from the fit and from the fit pitched
-  // ±15° about H's y, until a start reaches penalty 0.
+  // ±15° about H's y, until a start ends on an acceptable pose (or reaches penalty 0).
   for (double pitch : {0.0, 15.0, -15.0}) {
     if (best.penalty <= 0.0) break;
     NmState state;
@@ -305,6 +305,7 @@ FingertipGrasp SolveFingertipGrasp(const HandModel& model, const CollisionObject
       best = trial;
       X_best = X;
     }
+    if (search.Acceptable(best)) break;  // the next starts are for when this one fails
   }
   result.X_OH = X_best;
   result.q = best.q;

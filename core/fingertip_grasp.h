@@ -65,8 +65,8 @@ HandJoints MakeClawPosture();
 
 /// Poses the hand for `targets` (at most one per digit, at least three) on `object` (O). The hand
 /// pose starts as `q_nominal` with the anchor digit's tip on its point, its distal segment end-on
-/// (FingertipGraspParams::anchor_digit), and NLopt's Nelder–Mead moves it (from there, then
-/// pitched ±15° about H's y) to drive a
+/// (FingertipGraspParams::anchor_digit), and NLopt's Nelder–Mead moves it (from there, then —
+/// while no start has ended on an acceptable pose — pitched ±15° about H's y) to drive a
 /// penalty to 0: each evaluation solves every target digit's joints for its tip from
 /// `q_nominal`'s (damped least squares, three starts; the other digits keep q_nominal's), then
 /// sums the squared shortfalls — tips off their points, a target digit's distal segment beyond
