@@ -141,6 +141,9 @@ render::Scene MakeObjectMotionScene(const Demonstration& demo, const SubtaskResu
     if (&o == held || o.mesh.triangles.empty()) continue;
     if (const Eigen::Isometry3d* X = pose_of(g, o.id)) scene.meshes.push_back(MakeSceneMesh(o.mesh, o.id, *X, {0.82f, 0.83f, 0.85f, 1.0f}));
   }
+  // The path and dots at the object's bounding-box centre (its origin may lie on or under its surface).
+  const MeshBounds bounds = CalcMeshBounds(held->mesh);
+  const Eigen::Vector3d centre_O = 0.5 * (bounds.min + bounds.max);
   const int shown = std::min(count, u - g + 1);
   const render::Rgba light{0.78f, 0.86f, 0.96f, 1.0f}, deep{0.12f, 0.32f, 0.66f, 1.0f};
   for (int i = 0; i < shown; ++i) {
@@ -151,14 +154,14 @@ render::Scene MakeObjectMotionScene(const Demonstration& demo, const SubtaskResu
     render::Rgba c = light;
     for (int k = 0; k < 3; ++k) c[static_cast<std::size_t>(k)] += a * (deep[static_cast<std::size_t>(k)] - light[static_cast<std::size_t>(k)]);
     scene.meshes.push_back(MakeSceneMesh(held->mesh, held->id + "@" + std::to_string(frame), *X, c));
-    scene.points.push_back({X->translation(), 0.004, {0.85f, 0.35f, 0.1f, 1.0f}});
+    scene.points.push_back({*X * centre_O, 0.004, {0.85f, 0.35f, 0.1f, 1.0f}});
     frames->push_back(frame);
   }
   const Eigen::Isometry3d* previous = nullptr;
   for (int f = g; f <= u; ++f) {
     const Eigen::Isometry3d* X = pose_of(f, held->id);
     if (X != nullptr && previous != nullptr) {
-      scene.lines.push_back({previous->translation(), X->translation(), 2.5f, {0.85f, 0.35f, 0.1f, 1.0f}});
+      scene.lines.push_back({*previous * centre_O, *X * centre_O, 2.5f, {0.85f, 0.35f, 0.1f, 1.0f}});
     }
     if (X != nullptr) previous = X;
   }

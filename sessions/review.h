@@ -56,8 +56,8 @@ render::Scene MakeContactWebScene(const Demonstration& demo, const SubtaskResult
 
 /// The object motion of one subtask (Kang §6.3.2; the tracked-object views of Figs. 63 and 85):
 /// its object at `count` frames evenly spaced from the grasp to the ungrasp frame, shaded from a
-/// light to a deep blue as time goes on, the path of its origin over every frame between as a line
-/// (dots at the frames shown), and the other objects at the grasp frame in light grey. The frames
+/// light to a deep blue as time goes on, the path of its bounding-box centre over every frame
+/// between as a line (dots at the frames shown), and the other objects at the grasp frame in light grey. The frames
 /// shown go to `frames`. Empty when the subtask grasps no object of `objects`. `demo` should carry
 /// the object motion (MakeDemonstrationWithObjectMotion). PBD_DEMAND: count ≥ 2.
 render::Scene MakeObjectMotionScene(const Demonstration& demo, const SubtaskResult& subtask,

@@ -128,7 +128,19 @@ ExecutionMedia WriteExecutionMedia(const RobotSystem& robot, const TaskTranslati
     all.meshes.insert(all.meshes.end(), s.meshes.begin(), s.meshes.end());
     all.capsules.insert(all.capsules.end(), s.capsules.begin(), s.capsules.end());
   }
-  const render::Camera camera = FrameOn(all, render::CameraPreset::kIso, 4.0 / 3.0, 1.02);
+  // The snapshots look closer: at the hand and the objects over the snapshots (the forearm shows).
+  render::Scene work;
+  const RobotSceneModel hand_model(robot.hand(), kRobotColor);
+  for (double t : out.snapshot_times) {
+    const ExecutionState state = CalcExecutionState(plan, t);
+    for (const render::SceneMesh& m : MakeExecutionScene(robot, system, translation, state, demo, inputs.objects).meshes) {
+      for (const LoadedObject& o : inputs.objects) {
+        if (m.name == o.id) work.meshes.push_back(m);
+      }
+    }
+    hand_model.AddToScene(robot.hand().CalcLinkPoses(state.q_hand, CalcHandBasePose(system, state.q_arm)), &work);
+  }
+  const render::Camera camera = FrameOn(work.meshes.empty() ? all : work, render::CameraPreset::kIso, 4.0 / 3.0, 1.6);
   render::Image grid, row;
   for (std::size_t i = 0; i < out.snapshot_times.size(); ++i) {
     const render::Scene s =

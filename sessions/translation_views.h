@@ -62,7 +62,7 @@ struct ExecutionMedia {
 };
 
 /// For a feasible plan, into `out_dir`: `execution.png`, snapshots of the robot's execution from
-/// one fixed camera (Fig. 90) — per subtask at its grasp, mid-manipulation and release, three to a
+/// one fixed camera framing the hand and the objects over them (Fig. 90) — per subtask at its grasp, mid-manipulation and release, three to a
 /// row, 320 × 240 each — and, with `video`, `execution.webm`, the whole plan in real time at `fps`.
 /// An infeasible plan writes nothing (empty result).
 ExecutionMedia WriteExecutionMedia(const RobotSystem& robot, const TaskTranslation& translation,
