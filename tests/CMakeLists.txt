@@ -61,11 +61,12 @@ endif()
 
 # The review report in headless Chromium and ajv validation of every emitted file
 # (tests/browser/report.test.mjs). Needs node, Debian's chromium and tests/browser/node_modules
-# (scripts/setup.sh --test installs them).
+# (scripts/setup.sh --test installs them). Under the sanitizers it takes about 3.5 min on the
+# 2-core CI machine (it renders a report with a robot's execution video): the timeout leaves room.
 find_program(PBD_NODE node)
 if(PBD_NODE)
   add_test(NAME browser.report
     COMMAND ${PBD_NODE} ${PROJECT_SOURCE_DIR}/tests/browser/report.test.mjs $<TARGET_FILE:pbd>
             ${PROJECT_BINARY_DIR}/test_tmp/browser_report ${PROJECT_SOURCE_DIR})
-  set_tests_properties(browser.report PROPERTIES LABELS browser TIMEOUT 300)
+  set_tests_properties(browser.report PROPERTIES LABELS browser TIMEOUT 600)
 endif()
