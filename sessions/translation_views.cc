@@ -49,9 +49,19 @@ ExecutionState CalcExecutionState(const RobotPlan& plan, double t) {
   return s;
 }
 
-render::Scene MakeExecutionScene(const RobotSystem& robot, const ArmHandSystem& system,
-                                 const TaskTranslation& translation, const ExecutionState& state,
-                                 const Demonstration& demo, const std::vector<LoadedObject>& objects) {
+namespace {
+
+// The arm and hand drawn once (tessellated) and re-posed for every state of an execution.
+struct RobotSceneModels {
+  RobotSceneModel arm, hand;
+  explicit RobotSceneModels(const RobotSystem& robot)
+      : arm(robot.arm(), kRobotColor), hand(robot.hand(), kRobotColor) {}
+};
+
+render::Scene MakeExecutionSceneWith(const RobotSceneModels& models, const RobotSystem& robot,
+                                     const ArmHandSystem& system, const TaskTranslation& translation,
+                                     const ExecutionState& state, const Demonstration& demo,
+                                     const std::vector<LoadedObject>& objects) {
   const std::vector<TrajectoryPoint>& points = translation.plan.points;
   PBD_DEMAND(state.point >= 0 && state.point < static_cast<int>(points.size()));
   // The frame the plan last followed, and whether a subtask holds its object now.
@@ -82,11 +92,17 @@ render::Scene MakeExecutionScene(const RobotSystem& robot, const ArmHandSystem& 
       scene.meshes.push_back(MakeSceneMesh(o.mesh, o.id, *X_WO, kObjectColor));
     }
   }
-  const RobotSceneModel arm(robot.arm(), kRobotColor);
-  arm.AddToScene(robot.arm().CalcLinkPoses(state.q_arm, system.X_WA), &scene);
-  const RobotSceneModel hand(robot.hand(), kRobotColor);
-  hand.AddToScene(robot.hand().CalcLinkPoses(state.q_hand, X_WB), &scene);
+  models.arm.AddToScene(robot.arm().CalcLinkPoses(state.q_arm, system.X_WA), &scene);
+  models.hand.AddToScene(robot.hand().CalcLinkPoses(state.q_hand, X_WB), &scene);
   return scene;
+}
+
+}  // namespace
+
+render::Scene MakeExecutionScene(const RobotSystem& robot, const ArmHandSystem& system,
+                                 const TaskTranslation& translation, const ExecutionState& state,
+                                 const Demonstration& demo, const std::vector<LoadedObject>& objects) {
+  return MakeExecutionSceneWith(RobotSceneModels(robot), robot, system, translation, state, demo, objects);
 }
 
 ExecutionMedia WriteExecutionMedia(const RobotSystem& robot, const TaskTranslation& translation,
@@ -103,6 +119,10 @@ ExecutionMedia WriteExecutionMedia(const RobotSystem& robot, const TaskTranslati
   const Demonstration demo = MakeDemonstrationWithObjectMotion(inputs.demo, results);
   const ArmHandSystem system = robot.MakeArmHandSystem(translation.X_WA, translation.mount_index);
   SceneDrawer drawer(renderer, 1);
+  const RobotSceneModels models(robot);
+  auto scene_at = [&](double t) {
+    return MakeExecutionSceneWith(models, robot, system, translation, CalcExecutionState(plan, t), demo, inputs.objects);
+  };
   // The snapshot instants: per subtask its first grasp point, the middle of its manipulation and
   // its first ungrasp point.
   for (const SubtaskTranslation& st : translation.subtasks) {
@@ -124,27 +144,25 @@ ExecutionMedia WriteExecutionMedia(const RobotSystem& robot, const TaskTranslati
   framing.push_back(plan.points.front().t);
   framing.push_back(plan.points.back().t);
   for (double t : framing) {
-    const render::Scene s = MakeExecutionScene(robot, system, translation, CalcExecutionState(plan, t), demo, inputs.objects);
+    const render::Scene s = scene_at(t);
     all.meshes.insert(all.meshes.end(), s.meshes.begin(), s.meshes.end());
     all.capsules.insert(all.capsules.end(), s.capsules.begin(), s.capsules.end());
   }
   // The snapshots look closer: at the hand and the objects over the snapshots (the forearm shows).
   render::Scene work;
-  const RobotSceneModel hand_model(robot.hand(), kRobotColor);
   for (double t : out.snapshot_times) {
     const ExecutionState state = CalcExecutionState(plan, t);
-    for (const render::SceneMesh& m : MakeExecutionScene(robot, system, translation, state, demo, inputs.objects).meshes) {
+    for (const render::SceneMesh& m : scene_at(t).meshes) {
       for (const LoadedObject& o : inputs.objects) {
         if (m.name == o.id) work.meshes.push_back(m);
       }
     }
-    hand_model.AddToScene(robot.hand().CalcLinkPoses(state.q_hand, CalcHandBasePose(system, state.q_arm)), &work);
+    models.hand.AddToScene(robot.hand().CalcLinkPoses(state.q_hand, CalcHandBasePose(system, state.q_arm)), &work);
   }
   const render::Camera camera = FrameOn(work.meshes.empty() ? all : work, render::CameraPreset::kIso, 4.0 / 3.0, 1.6);
   render::Image grid, row;
   for (std::size_t i = 0; i < out.snapshot_times.size(); ++i) {
-    const render::Scene s =
-        MakeExecutionScene(robot, system, translation, CalcExecutionState(plan, out.snapshot_times[i]), demo, inputs.objects);
+    const render::Scene s = scene_at(out.snapshot_times[i]);
     row = JoinSideBySide(row, drawer.Draw(s, camera, 320, 240));
     if (row.width >= 3 * 320 || i + 1 == out.snapshot_times.size()) {
       grid = JoinAbove(grid, row);
@@ -161,7 +179,7 @@ ExecutionMedia WriteExecutionMedia(const RobotSystem& robot, const TaskTranslati
     auto writer = render::VideoWriter::Make(out.video, fps, 640, 360);
     const int count = static_cast<int>(std::floor(plan.points.back().t * fps)) + 1;
     for (int i = 0; i < count; ++i) {
-      const render::Scene s = MakeExecutionScene(robot, system, translation, CalcExecutionState(plan, i / fps), demo, inputs.objects);
+      const render::Scene s = scene_at(i / fps);
       writer->Write(drawer.Draw(s, wide, 640, 360));
     }
     out.video_frames = writer->Close();
