@@ -61,6 +61,22 @@ RobotSystemOptions MakeRobotSystemOptions(const std::string& arm, const std::str
   return o;
 }
 
+std::vector<RobotTarget> MakeRobotTargets(const std::vector<std::string>& hands, const std::string& arm,
+                                          const std::string& arm_base, const std::string& mount) {
+  std::vector<RobotTarget> targets;
+  for (const std::string& hand : hands) {
+    if (hand.empty()) throw InputError("--robot: expected robot hands (bundled names or robot files), got an empty name");
+    const RobotSystemOptions o = MakeRobotSystemOptions(arm, hand, arm_base, mount);
+    RobotTarget t;
+    t.arm = arm;
+    t.hand = hand;
+    t.mount = mount;
+    if (o.X_WA) t.arm_base = o.X_WA->translation();
+    targets.push_back(t);
+  }
+  return targets;
+}
+
 std::shared_ptr<TranslatorCommands> AddTranslatorCommands(CLI::App* app) {
   auto c = std::make_shared<TranslatorCommands>();
   c->plan = app->add_subcommand(

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "sessions/translation.h"
 
@@ -25,5 +26,11 @@ int RunTranslatorCommand(const TranslatorCommands& commands);
 /// --mount. Throws InputError naming the option for a malformed base.
 RobotSystemOptions MakeRobotSystemOptions(const std::string& arm, const std::string& hand, const std::string& arm_base,
                                           const std::string& mount);
+
+/// The session robot targets of --robot (hands, comma-separated), --robot-arm, --arm-base and
+/// --mount (the same arm, base and mount for every hand). Throws InputError like
+/// MakeRobotSystemOptions.
+std::vector<RobotTarget> MakeRobotTargets(const std::vector<std::string>& hands, const std::string& arm,
+                                          const std::string& arm_base, const std::string& mount);
 
 }  // namespace pbd::app

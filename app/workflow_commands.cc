@@ -27,9 +27,14 @@ struct WorkflowCommands {
   bool analyze_overwrite = false;
   double contact_tolerance_cm = 1.0;
   bool no_adjust = false;
+  std::vector<std::string> analyze_robots;
+  std::string analyze_robot_arm = "puma560", analyze_arm_base, analyze_mount;
 
   CLI::App* refresh = nullptr;
   std::string refresh_session;
+  std::vector<std::string> refresh_robots;
+  std::string refresh_robot_arm = "puma560", refresh_arm_base, refresh_mount;
+  bool refresh_no_robots = false;
 
   CLI::App* review = nullptr;
   std::string review_session, review_out, review_renderer = "egl";
@@ -51,7 +56,7 @@ struct WorkflowCommands {
   int decide_subtask = 0;
 
   CLI::App* emit = nullptr;
-  std::string emit_session, emit_out, emit_arm = "puma560", emit_hand, emit_arm_base, emit_mount;
+  std::string emit_session, emit_out, emit_hand;
 
   CLI::App* diff = nullptr;
   std::string diff_a, diff_b;
@@ -211,6 +216,10 @@ void PrintChanges(const ChangeReport& report) {
     return s.empty() ? std::string("none") : s;
   };
   std::cout << "re-ran subtasks: " << list(report.run.recomputed) << "; reused: " << list(report.run.reused) << "\n";
+  for (const auto& [hand, run] : report.robots) {
+    std::cout << "robot " << hand << ": mapped again: " << list(run.remapped) << "; reused: " << list(run.reused)
+              << (run.replanned ? "; planned again" : "; plan reused") << "\n";
+  }
   if (report.changes.empty()) std::cout << "no change in the results\n";
   for (const std::string& line : report.changes) std::cout << "  " << line << "\n";
 }
@@ -229,10 +238,23 @@ std::shared_ptr<WorkflowCommands> AddWorkflowCommands(CLI::App* app) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   c->analyze->add_flag("--no-adjust", c->no_adjust, "Skip the hand-pose adjustment of Kang §6.3.1 Pass 2");
+  const auto add_robot_options = [](CLI::App* cmd, std::vector<std::string>* hands, std::string* arm, std::string* base,
+                                    std::string* mount) {
+    cmd->add_option("--robot", *hands,
+                    "Map the task onto these robot hands and keep the mappings and plans in the session (bundled names "
+                    "or robot files; comma-separated)")
+        ->delimiter(',');
+    cmd->add_option("--robot-arm", *arm, "Arm for --robot (robot file or bundled name)")->capture_default_str();
+    cmd->add_option("--arm-base", *base, "Arm base position x,y,z in W (m) for --robot; default: placed automatically");
+    cmd->add_option("--mount", *mount, "Hand mount for --robot: wrist, back or thumb-side (default: the first that serves)");
+  };
+  add_robot_options(c->analyze, &c->analyze_robots, &c->analyze_robot_arm, &c->analyze_arm_base, &c->analyze_mount);
 
   c->refresh = app->add_subcommand(
       "refresh", "Re-run a session's analysis against its recording and overrides (after a hand edit or a new pbd).");
   c->refresh->add_option("session", c->refresh_session, "Session file")->required();
+  add_robot_options(c->refresh, &c->refresh_robots, &c->refresh_robot_arm, &c->refresh_arm_base, &c->refresh_mount);
+  c->refresh->add_flag("--no-robots", c->refresh_no_robots, "Remove the session's robots");
 
   c->review = app->add_subcommand("review", "Write the review report of a session: index.html and its images.");
   c->review->add_option("session", c->review_session, "Session file")->required();
@@ -278,11 +300,8 @@ std::shared_ptr<WorkflowCommands> AddWorkflowCommands(CLI::App* app) {
   c->emit->add_option("session", c->emit_session, "Session file")->required();
   c->emit->add_option("-o,--out", c->emit_out, "Commands file to write (commands.json)")->required();
   c->emit->add_option("--hand", c->emit_hand,
-                      "Map onto this robot hand (robot file or bundled name) and add the robot plan; the "
-                      "trajectory also goes to <out>.csv");
-  c->emit->add_option("--arm", c->emit_arm, "Arm for --hand (robot file or bundled name)")->capture_default_str();
-  c->emit->add_option("--arm-base", c->emit_arm_base, "Arm base position x,y,z in W (m); default: automatic");
-  c->emit->add_option("--mount", c->emit_mount, "Hand mount: wrist, back or thumb-side (default: the first that serves)");
+                      "Which of the session's robots (by its hand) gives the robot block; default: the only one. "
+                      "The trajectory also goes to <out>.csv");
 
   c->diff = app->add_subcommand(
       "diff", "What changed between two versions of a session (default: the previous version, <session>.bak).");
@@ -324,6 +343,7 @@ int RunWorkflowCommand(const WorkflowCommands& c) {
     options.overwrite = c.analyze_overwrite;
     options.params.contact_tolerance = c.contact_tolerance_cm / 100.0;
     options.params.adjust_hand_pose = !c.no_adjust;
+    options.robots = MakeRobotTargets(c.analyze_robots, c.analyze_robot_arm, c.analyze_arm_base, c.analyze_mount);
     const StoredSession s = AnalyzeRecording(c.analyze_recording, c.analyze_out, options);
     std::cout << "wrote " << c.analyze_out << ": " << s.session.results.subtasks.size() << " subtasks\n";
     for (const SubtaskResult& r : s.session.results.subtasks) {
@@ -331,10 +351,21 @@ int RunWorkflowCommand(const WorkflowCommands& c) {
                 << (r.object.id.empty() ? "no object" : r.object.id) << ", " << GraspLabelName(r.label)
                 << (r.grasp ? " " + r.grasp->best.notation : std::string()) << "\n";
     }
+    for (const TaskTranslation& t : s.session.results.robots) {
+      std::cout << "  robot " << t.arm_name << " + " << t.hand_name << ": "
+                << (t.plan.feasible ? "feasible, " + std::to_string(t.plan.points.size()) + " states" : "infeasible: " + t.plan.reason)
+                << "\n";
+    }
     return 0;
   }
   if (c.refresh->parsed()) {
-    PrintChanges(RefreshSession(c.refresh_session));
+    std::optional<std::vector<RobotTarget>> robots;
+    if (c.refresh_no_robots && !c.refresh_robots.empty()) throw InputError("--no-robots and --robot: give one of them");
+    if (c.refresh_no_robots) robots = std::vector<RobotTarget>();
+    if (!c.refresh_robots.empty()) {
+      robots = MakeRobotTargets(c.refresh_robots, c.refresh_robot_arm, c.refresh_arm_base, c.refresh_mount);
+    }
+    PrintChanges(RefreshSession(c.refresh_session, robots));
     std::cout << "wrote " << c.refresh_session << "\n";
     return 0;
   }
@@ -364,9 +395,7 @@ int RunWorkflowCommand(const WorkflowCommands& c) {
     return 0;
   }
   if (c.emit->parsed()) {
-    std::optional<RobotSystemOptions> robot;
-    if (!c.emit_hand.empty()) robot = MakeRobotSystemOptions(c.emit_arm, c.emit_hand, c.emit_arm_base, c.emit_mount);
-    EmitCommands(c.emit_session, c.emit_out, robot);
+    EmitCommands(c.emit_session, c.emit_out, c.emit_hand);
     std::cout << "wrote " << c.emit_out << "\n";
     return 0;
   }

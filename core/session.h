@@ -17,12 +17,14 @@
 #include "core/grasp_taxonomy.h"
 #include "core/opposition_space.h"
 #include "core/segmentation.h"
+#include "core/task_translation.h"
 #include "core/virtual_finger.h"
 
 namespace pbd {
 
-/// The session file format version this build writes and reads.
-inline constexpr int kSessionFormatVersion = 1;
+/// The session file format version this build writes. It reads this one and every earlier one
+/// (docs/sessions.md "Versions"): version 1 (no robots) is migrated on reading.
+inline constexpr int kSessionFormatVersion = 2;
 
 enum class AcceptanceState { kPending, kAccepted, kRejected };
 /// "pending", "accepted", "rejected".
@@ -170,6 +172,8 @@ struct SessionResults {
   std::optional<std::vector<int>> runner_up;  ///< breakpoints of the computed runner-up
   std::vector<std::string> segmentation_warnings;
   std::vector<SubtaskResult> subtasks;
+  /// The translator's results (Kang §7), one per Session::robots entry, in the same order.
+  std::vector<TaskTranslation> robots;
 };
 
 /// A whole session.
@@ -181,6 +185,8 @@ struct Session {
   RecordingReference recording;
   Provenance provenance;
   SessionOverrides overrides;
+  /// The robots the task is mapped onto (inputs, like the parameters; docs/sessions.md "Robots").
+  std::vector<RobotTarget> robots;
   SessionResults results;
   Acceptance acceptance;  ///< the whole task
 };

@@ -6,6 +6,7 @@
 
 #include "io/file_util.h"
 #include "io/json_fields.h"
+#include "io/translation_json.h"
 
 namespace pbd {
 namespace {
@@ -92,30 +93,8 @@ ordered_json RobotJson(const std::string& arm, const std::string& hand, const Pl
     subtasks.push_back(st);
   }
   o["subtasks"] = subtasks;
-  ordered_json points = ordered_json::array();
-  for (const TrajectoryPoint& p : plan.points) {
-    ordered_json pt;
-    pt["t"] = p.t;
-    pt["subtask"] = p.subtask;
-    pt["phase"] = p.phase;
-    pt["frame"] = p.frame < 0 ? ordered_json(nullptr) : ordered_json(p.frame);
-    pt["arm"] = {{"positions", Values(p.q_arm)}, {"velocities", Values(p.qd_arm)}};
-    pt["hand"] = {{"positions", Values(p.q_hand)}, {"velocities", Values(p.qd_hand)}};
-    points.push_back(pt);
-  }
-  o["trajectory"] = points;
-  ordered_json skills = ordered_json::array();
-  for (const SkillCall& k : plan.skills) {
-    skills.push_back({{"name", k.name},
-                      {"subtask", k.subtask},
-                      {"t_start", k.t_start},
-                      {"duration_s", k.duration},
-                      {"axis", WriteJsonVector3(k.axis_W)},
-                      {"point", WriteJsonVector3(k.point_W)},
-                      {"turns", k.turns},
-                      {"frequency_hz", k.frequency_hz}});
-  }
-  o["skills"] = skills;
+  o["trajectory"] = WriteTrajectoryJson(plan);
+  o["skills"] = WriteSkillCallsJson(plan);
   return o;
 }
 

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -58,6 +59,14 @@ std::filesystem::path ResolveRelative(const std::filesystem::path& base_dir,
                                       const std::filesystem::path& relative) {
   if (relative.is_absolute()) return relative.lexically_normal();
   return (base_dir / relative).lexically_normal();
+}
+
+std::string MakeSafeFileStem(std::string_view name) {
+  std::string stem(name);
+  for (char& ch : stem) {
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-') ch = '_';
+  }
+  return stem.empty() ? std::string("_") : stem;
 }
 
 }  // namespace pbd

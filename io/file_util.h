@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 namespace pbd {
 
@@ -12,6 +13,11 @@ std::string ReadFileBytes(const std::filesystem::path& path);
 /// Writes `contents` to a temporary file beside `path`, flushes it, keeps an existing `path` as
 /// `path.bak`, then renames the temporary over `path` (docs/design.md "Errors"). Throws InputError.
 void WriteFileAtomic(const std::filesystem::path& path, const std::string& contents);
+
+/// `name` as one safe file-name component: every character other than A–Z, a–z, 0–9, '_' and '-'
+/// becomes '_' (a name from an input file — a robot's — can then neither leave a folder nor break an
+/// HTML id); empty gives "_".
+std::string MakeSafeFileStem(std::string_view name);
 
 /// `relative` resolved against `base_dir` unless absolute; lexically normalised.
 std::filesystem::path ResolveRelative(const std::filesystem::path& base_dir,

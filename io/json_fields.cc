@@ -1,5 +1,6 @@
 #include "io/json_fields.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -127,6 +128,63 @@ void CheckJsonFormatVersion(const json& root, const std::string& source, const s
 
 nlohmann::ordered_json WriteJsonNumberOrNull(double value) {
   return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
+}
+
+namespace {
+
+void AppendReadable(const nlohmann::ordered_json& v, int indent, std::string* out) {
+  const auto pad = [&](int n) { out->append(static_cast<std::size_t>(n), ' '); };
+  if (v.is_object()) {
+    if (v.empty()) {
+      out->append("{}");
+      return;
+    }
+    out->append("{\n");
+    std::size_t i = 0;
+    for (auto it = v.begin(); it != v.end(); ++it, ++i) {
+      pad(indent + 2);
+      out->append(nlohmann::ordered_json(it.key()).dump());
+      out->append(": ");
+      AppendReadable(it.value(), indent + 2, out);
+      out->append(i + 1 < v.size() ? ",\n" : "\n");
+    }
+    pad(indent);
+    out->push_back('}');
+  } else if (v.is_array()) {
+    if (v.empty()) {
+      out->append("[]");
+      return;
+    }
+    const bool flat = std::all_of(v.begin(), v.end(), [](const nlohmann::ordered_json& e) { return e.is_primitive(); });
+    if (flat) {
+      out->push_back('[');
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        if (i > 0) out->append(", ");
+        out->append(v[i].dump());
+      }
+      out->push_back(']');
+      return;
+    }
+    out->append("[\n");
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      pad(indent + 2);
+      AppendReadable(v[i], indent + 2, out);
+      out->append(i + 1 < v.size() ? ",\n" : "\n");
+    }
+    pad(indent);
+    out->push_back(']');
+  } else {
+    out->append(v.dump());
+  }
+}
+
+}  // namespace
+
+std::string DumpJsonReadable(const nlohmann::ordered_json& value) {
+  std::string out;
+  AppendReadable(value, 0, &out);
+  out.push_back('\n');
+  return out;
 }
 
 nlohmann::ordered_json WriteJsonVector3(const Eigen::Vector3d& v) {

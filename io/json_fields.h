@@ -106,6 +106,11 @@ nlohmann::ordered_json WriteJsonPose(const Eigen::Isometry3d& X);
 /// [x, y, z].
 nlohmann::ordered_json WriteJsonVector3(const Eigen::Vector3d& v);
 
+/// `value` as text like dump(2) (2-space indent, keys in order), except that an array of numbers,
+/// strings, booleans or nulls stays on one line ("position": [0.1, 0.2, 0.3]): a long trajectory
+/// reads as one line per vector, not one per number. Trailing newline.
+std::string DumpJsonReadable(const nlohmann::ordered_json& value);
+
 /// One breakpoint as the segmentation and session files write it: frame, t, kind, subtask,
 /// delta_objective, relative_margin, alternative_frame (null when none), low_confidence,
 /// stiller_candidate (null when none).

@@ -65,12 +65,17 @@ std::string MakeSessionRecordingPath(const std::filesystem::path& session_dir,
 
 std::filesystem::path ResolveSessionRecordingPath(const std::filesystem::path& session_dir, std::string_view path,
                                                   const std::string& source) {
+  return ResolveSessionPath(session_dir, path, source, "recording.path");
+}
+
+std::filesystem::path ResolveSessionPath(const std::filesystem::path& session_dir, std::string_view path,
+                                         const std::string& source, const std::string& field) {
   const std::string text(path);
   const bool asset = text.rfind(kAssetPathPrefix, 0) == 0;
   const std::filesystem::path root = asset ? AssetRoot() : session_dir;
   const std::filesystem::path rel(asset ? text.substr(kAssetPathPrefix.size()) : text);
   if (rel.empty() || rel.is_absolute() || rel.has_root_name() || !IsInside(root, root / rel)) {
-    throw InputError(source + ": recording.path '" + text + "': outside the session folder and the assets folder");
+    throw InputError(source + ": " + field + " '" + text + "': outside the session folder and the assets folder");
   }
   return (root / rel).lexically_normal();
 }

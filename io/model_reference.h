@@ -38,4 +38,9 @@ std::string MakeSessionRecordingPath(const std::filesystem::path& session_dir,
 std::filesystem::path ResolveSessionRecordingPath(const std::filesystem::path& session_dir, std::string_view path,
                                                   const std::string& source);
 
+/// The same rule for any file a session names (`field` names it in the message, e.g.
+/// "robots[0].hand"): inside `session_dir`, or "asset:<name>" inside the assets folder.
+std::filesystem::path ResolveSessionPath(const std::filesystem::path& session_dir, std::string_view path,
+                                         const std::string& source, const std::string& field);
+
 }  // namespace pbd

@@ -201,6 +201,26 @@ RobotModel LoadRobotDescription(const std::filesystem::path& path, const RobotLo
   return ParseMjcf(text, path.string(), base_dir, options);
 }
 
+namespace {
+
+// The robot file's "description": relative to the robot file, or "shared:<path>".
+std::filesystem::path DescriptionPath(const nlohmann::json& root, const std::string& source,
+                                      const std::filesystem::path& base_dir, const RobotLoadOptions& options) {
+  const std::string description =
+      ReadJsonNonEmptyString(RequireJsonField(root, source, "", "description"), source, "description");
+  if (description.rfind("shared:", 0) == 0) return (ResolveSharedDataDir(options) / description.substr(7)).lexically_normal();
+  return ResolveRelative(base_dir, description);
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> ListRobotFiles(const std::filesystem::path& path, const RobotLoadOptions& options) {
+  const std::string source = path.string();
+  const nlohmann::json root = ParseJsonDocument(ReadFileBytes(path), source);
+  RequireObject(root, source, "");
+  return {path, DescriptionPath(root, source, path.parent_path(), options)};
+}
+
 RobotModel ParseRobot(std::string_view json_text, const std::string& source, const std::filesystem::path& base_dir,
                       const RobotLoadOptions& options) {
   const nlohmann::json root = ParseJsonDocument(json_text, source);
@@ -234,14 +254,7 @@ RobotModel ParseRobot(std::string_view json_text, const std::string& source, con
     }
   }
 
-  const std::string description =
-      ReadJsonNonEmptyString(RequireJsonField(root, source, "", "description"), source, "description");
-  std::filesystem::path description_path;
-  if (description.rfind("shared:", 0) == 0) {
-    description_path = (ResolveSharedDataDir(load) / description.substr(7)).lexically_normal();
-  } else {
-    description_path = ResolveRelative(base_dir, description);
-  }
+  const std::filesystem::path description_path = DescriptionPath(root, source, base_dir, load);
   const RobotModel base = LoadRobotDescription(description_path, load);
   const std::string description_name = description_path.filename().string();
 

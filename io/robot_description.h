@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/robot_model.h"
 
@@ -53,6 +54,10 @@ RobotModel ParseMjcf(std::string_view text, const std::string& source, const std
 /// Reads a robot file (docs/robots.md "Robot files"): its description ("description", relative to
 /// the robot file, or "shared:<path>" under ResolveSharedDataDir) with the declared hand and/or arm.
 RobotModel LoadRobot(const std::filesystem::path& path, const RobotLoadOptions& options = {});
+
+/// The files a robot file reads: itself and its description (not the description's meshes). Throws
+/// InputError for an unreadable file or one without a "description".
+std::vector<std::filesystem::path> ListRobotFiles(const std::filesystem::path& path, const RobotLoadOptions& options = {});
 
 /// A robot file's JSON text from memory; `base_dir` is where relative descriptions resolve.
 RobotModel ParseRobot(std::string_view json_text, const std::string& source, const std::filesystem::path& base_dir,

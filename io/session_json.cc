@@ -8,6 +8,8 @@
 #include "core/error.h"
 #include "core/units.h"
 #include "io/json_fields.h"
+#include "io/json_reader.h"
+#include "io/translation_json.h"
 
 namespace pbd {
 namespace {
@@ -204,94 +206,18 @@ ordered_json ResultsToJson(const SessionResults& r) {
   ordered_json subs = ordered_json::array();
   for (const SubtaskResult& s : r.subtasks) subs.push_back(SubtaskToJson(s));
   j["subtasks"] = subs;
+  ordered_json robots = ordered_json::array();
+  for (const TaskTranslation& t : r.robots) robots.push_back(WriteTaskTranslationJson(t));
+  j["robots"] = robots;
   return j;
 }
 
 // ---------------------------------------------------------------------------------------------
 // Reading
 
-class Reader {
+class Reader : public detail::JsonReader {
  public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  const json& Field(const json& obj, const std::string& path, const std::string& key) const {
-    return RequireJsonField(obj, source_, path, key);
-  }
-  void Keys(const json& obj, const std::string& path, const std::set<std::string>& allowed) const {
-    if (!obj.is_object()) ThrowJsonFieldError(source_, path.empty() ? "(root)" : path, "an object", obj);
-    CheckJsonKeys(obj, source_, path, allowed);
-  }
-  double Num(const json& obj, const std::string& path, const std::string& key) const {
-    return ReadJsonNumber(Field(obj, path, key), source_, JoinJsonPath(path, key));
-  }
-  // A number or null (null: NaN).
-  double NumOrNull(const json& obj, const std::string& path, const std::string& key) const {
-    const json& v = Field(obj, path, key);
-    if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
-    return ReadJsonNumber(v, source_, JoinJsonPath(path, key));
-  }
-  int Int(const json& v, const std::string& field) const {
-    if (!v.is_number_integer()) ThrowJsonFieldError(source_, field, "an integer", v);
-    const auto i = v.get<long long>();
-    if (i < std::numeric_limits<int>::min() || i > std::numeric_limits<int>::max()) {
-      ThrowJsonFieldError(source_, field, "an integer", v);
-    }
-    return static_cast<int>(i);
-  }
-  int Int(const json& obj, const std::string& path, const std::string& key) const {
-    return Int(Field(obj, path, key), JoinJsonPath(path, key));
-  }
-  bool Bool(const json& obj, const std::string& path, const std::string& key) const {
-    const json& v = Field(obj, path, key);
-    if (!v.is_boolean()) ThrowJsonFieldError(source_, JoinJsonPath(path, key), "true or false", v);
-    return v.get<bool>();
-  }
-  std::string Str(const json& obj, const std::string& path, const std::string& key) const {
-    return ReadJsonString(Field(obj, path, key), source_, JoinJsonPath(path, key));
-  }
-  Eigen::Vector3d Vec(const json& obj, const std::string& path, const std::string& key) const {
-    return ReadJsonVector3(Field(obj, path, key), source_, JoinJsonPath(path, key));
-  }
-  const json& Array(const json& obj, const std::string& path, const std::string& key) const {
-    const json& v = Field(obj, path, key);
-    if (!v.is_array()) ThrowJsonFieldError(source_, JoinJsonPath(path, key), "an array", v);
-    return v;
-  }
-  std::vector<int> Ints(const json& v, const std::string& field) const {
-    if (!v.is_array()) ThrowJsonFieldError(source_, field, "an array of integers", v);
-    std::vector<int> out;
-    for (size_t i = 0; i < v.size(); ++i) out.push_back(Int(v[i], field + "[" + std::to_string(i) + "]"));
-    return out;
-  }
-  std::vector<std::string> Strings(const json& obj, const std::string& path, const std::string& key) const {
-    const json& a = Array(obj, path, key);
-    std::vector<std::string> out;
-    for (size_t i = 0; i < a.size(); ++i) {
-      out.push_back(ReadJsonString(a[i], source_, JoinJsonPath(path, key) + "[" + std::to_string(i) + "]"));
-    }
-    return out;
-  }
-  std::string Item(const std::string& path, const std::string& key, size_t i) const {
-    return JoinJsonPath(path, key) + "[" + std::to_string(i) + "]";
-  }
-  std::optional<Eigen::Isometry3d> OptionalPose(const json& obj, const std::string& path, const std::string& key) const {
-    const json& v = Field(obj, path, key);
-    if (v.is_null()) return std::nullopt;
-    const std::string p = JoinJsonPath(path, key);
-    Keys(v, p, {"position", "quaternion"});
-    const json& qj = Field(v, p, "quaternion");
-    if (!qj.is_array() || qj.size() != 4) ThrowJsonFieldError(source_, JoinJsonPath(p, "quaternion"), "[w, x, y, z]", qj);
-    double q[4];
-    for (int i = 0; i < 4; ++i) q[i] = ReadJsonNumber(qj[i], source_, JoinJsonPath(p, "quaternion"));
-    Eigen::Quaterniond quat(q[0], q[1], q[2], q[3]);
-    if (std::abs(quat.norm() - 1.0) > 1e-6) {
-      ThrowJsonFieldError(source_, JoinJsonPath(p, "quaternion"), "a unit quaternion", qj);
-    }
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() = quat.normalized().toRotationMatrix();
-    X.translation() = Vec(v, p, "position");
-    return X;
-  }
+  using JsonReader::JsonReader;
   GraspType Type(const json& obj, const std::string& path, const std::string& key) const {
     return ParseGraspType(Str(obj, path, key), source_ + ": field '" + JoinJsonPath(path, key) + "'");
   }
@@ -529,8 +455,13 @@ class Reader {
     s.acceptance = ReadAcceptance(Field(v, path, "acceptance"), JoinJsonPath(path, "acceptance"));
     return s;
   }
-  SessionResults ReadResults(const json& v, const std::string& path) const {
-    Keys(v, path, {"digest", "segmentation", "subtasks"});
+  // `version` 1 has no robots (docs/sessions.md "Versions").
+  SessionResults ReadResults(const json& v, const std::string& path, int version) const {
+    if (version >= 2) {
+      Keys(v, path, {"digest", "segmentation", "subtasks", "robots"});
+    } else {
+      Keys(v, path, {"digest", "segmentation", "subtasks"});
+    }
     SessionResults r;
     r.digest = Str(v, path, "digest");
       const std::string spath = JoinJsonPath(path, "segmentation");
@@ -547,13 +478,15 @@ class Reader {
     r.segmentation_warnings = Strings(seg, spath, "warnings");
     const json& subs = Array(v, path, "subtasks");
     for (size_t i = 0; i < subs.size(); ++i) r.subtasks.push_back(ReadSubtask(subs[i], Item(path, "subtasks", i)));
+    if (version >= 2) {
+      const json& robots = Array(v, path, "robots");
+      for (size_t i = 0; i < robots.size(); ++i) {
+        r.robots.push_back(ReadTaskTranslationJson(robots[i], source_, Item(path, "robots", i)));
+      }
+    }
     return r;
   }
 
-  const std::string& source() const { return source_; }
-
- private:
-  std::string source_;
 };
 
 }  // namespace
@@ -570,16 +503,35 @@ std::string WriteSessionJson(const Session& session) {
                      {"created_at", session.provenance.created_at},
                      {"parameters", ParamsToJson(session.provenance.params)}};
   j["overrides"] = OverridesToJson(session.overrides);
+  ordered_json robots = ordered_json::array();
+  for (const RobotTarget& t : session.robots) robots.push_back(WriteRobotTargetJson(t));
+  j["robots"] = robots;
   j["acceptance"] = AcceptanceToJson(session.acceptance);
   j["results"] = ResultsToJson(session.results);
-  return j.dump(2) + "\n";
+  return DumpJsonReadable(j);
 }
 
 Session ParseSessionJson(std::string_view text, const std::string& source) {
   const json root = ParseJsonDocument(text, source);
   Reader r(source);
-  r.Keys(root, "", {"format", "version", "revision", "recording", "provenance", "overrides", "acceptance", "results"});
-  CheckJsonFormatVersion(root, source, kSessionFormat, kSessionFormatVersion);
+  if (!root.is_object()) ThrowJsonFieldError(source, "(root)", "an object", root);
+  const json& format = r.Field(root, "", "format");
+  if (format != kSessionFormat) ThrowJsonFieldError(source, "format", std::string("\"") + kSessionFormat + "\"", format);
+  // Versions (docs/sessions.md): 1 — no robots, migrated on reading (an empty robot list; its
+  // results digest stays valid, so a fresh version-1 session stays fresh); 2 — this one.
+  const json& version_json = r.Field(root, "", "version");
+  const int version = version_json.is_number_integer() ? version_json.get<int>() : -1;
+  if (version < 1 || version > kSessionFormatVersion) {
+    ThrowJsonFieldError(source, "version",
+                        "a session format version from 1 to " + std::to_string(kSessionFormatVersion) +
+                            " (a newer pbd wrote it?)",
+                        version_json);
+  }
+  if (version >= 2) {
+    r.Keys(root, "", {"format", "version", "revision", "recording", "provenance", "overrides", "robots", "acceptance", "results"});
+  } else {
+    r.Keys(root, "", {"format", "version", "revision", "recording", "provenance", "overrides", "acceptance", "results"});
+  }
   Session s;
   s.version = kSessionFormatVersion;
   s.revision = r.Int(root, "", "revision");
@@ -598,8 +550,16 @@ Session ParseSessionJson(std::string_view text, const std::string& source) {
   s.provenance.created_at = r.Str(prov, "provenance", "created_at");
   s.provenance.params = r.ReadParams(r.Field(prov, "provenance", "parameters"), "provenance.parameters");
   s.overrides = r.ReadOverrides(r.Field(root, "", "overrides"), "overrides");
+  if (version >= 2) {
+    const json& robots = r.Array(root, "", "robots");
+    for (size_t i = 0; i < robots.size(); ++i) s.robots.push_back(ReadRobotTargetJson(robots[i], source, r.Item("", "robots", i)));
+  }
   s.acceptance = r.ReadAcceptance(r.Field(root, "", "acceptance"), "acceptance");
-  s.results = r.ReadResults(r.Field(root, "", "results"), "results");
+  s.results = r.ReadResults(r.Field(root, "", "results"), "results", version);
+  if (s.results.robots.size() != s.robots.size()) {
+    throw InputError(source + ": field 'results.robots': expected one result per entry of 'robots' (" +
+                     std::to_string(s.robots.size()) + "), got " + std::to_string(s.results.robots.size()));
+  }
   return s;
 }
 
@@ -658,6 +618,17 @@ OverrideEdit ParseOverridesJson(std::string_view text, const std::string& source
     }
   }
   return edit;
+}
+
+SessionResults RoundTripSessionResults(const SessionResults& results) {
+  const json j = json::parse(ResultsToJson(results).dump());
+  return Reader("(results round trip)").ReadResults(j, "results", kSessionFormatVersion);
+}
+
+std::string CanonicalRobotTargetsJson(const std::vector<RobotTarget>& targets) {
+  ordered_json a = ordered_json::array();
+  for (const RobotTarget& t : targets) a.push_back(WriteRobotTargetJson(t));
+  return a.dump();
 }
 
 std::string CanonicalOverridesJson(const SessionOverrides& overrides) { return OverridesToJson(overrides).dump(); }

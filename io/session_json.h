@@ -10,6 +10,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/session.h"
 
@@ -29,5 +30,12 @@ OverrideEdit ParseOverridesJson(std::string_view text, const std::string& source
 /// the results digest.
 std::string CanonicalOverridesJson(const SessionOverrides& overrides);
 std::string CanonicalParamsJson(const PipelineParams& params);
+/// Canonical JSON of the robot targets (part of the results digest when there are any).
+std::string CanonicalRobotTargetsJson(const std::vector<RobotTarget>& targets);
+
+/// `results` written and read back: what a later reading of the session will hold, to the bit
+/// (the pose quaternions and degree fields are not exact round trips). The translator plans from
+/// this, so a plan made now and one made from the saved session agree exactly.
+SessionResults RoundTripSessionResults(const SessionResults& results);
 
 }  // namespace pbd

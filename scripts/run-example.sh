@@ -9,6 +9,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 pbd="$root/build/release/app/pbd"
 out="$root/out/chapter8"
 mkdir -p "$out"
-"$pbd" analyze "$root/assets/recordings/chapter8_peg_insertion.json" -o "$out/session.json" --overwrite
+"$pbd" analyze "$root/assets/recordings/chapter8_peg_insertion.json" -o "$out/session.json" --overwrite \
+  --robot parallel_jaw_gripper
 "$pbd" review "$out/session.json" -o "$out/report"
 echo "open $out/report/index.html"

@@ -85,6 +85,14 @@ std::string RunItem(const Item& item, const BatchOptions& options) {
       session = item.dir / "session.json";
       AnalyzeOptions ao;
       ao.overwrite = true;
+      // The robots' mappings and plans go into the session (docs/sessions.md "Robots"); a session
+      // given as an input keeps its own, and the report maps it onto the others for itself.
+      for (const std::string& hand : options.robots) {
+        RobotTarget t;
+        t.arm = options.robot_arm;
+        t.hand = hand;
+        ao.robots.push_back(t);
+      }
       AnalyzeRecording(recording, session, ao);
     }
     ReviewOptions ro;

@@ -198,12 +198,11 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
   const StoredSession stored = LoadSession(session_path);
   const PipelineInputs inputs = LoadSessionInputs(stored);
   Session session = stored.session;
-  const std::string digest =
-      CalcResultsDigest(inputs.content_hash, session.overrides, session.provenance.params, PbdVersion());
+  const std::string digest = CalcSessionDigest(stored, inputs);
   ReviewResult result;
   result.stale = digest != session.results.digest || inputs.content_hash != session.recording.content_hash;
   if (result.stale) {  // show what the inputs give now; the file keeps its stale results
-    session.results = RunPipeline(inputs, session.overrides, session.provenance.params, PbdVersion(), &session.results);
+    session.results = ComputeSessionResults(stored, inputs, &session.results);
   }
   const SessionResults& r = session.results;
   std::error_code ec;
@@ -523,13 +522,41 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
       std::filesystem::remove_all(entry.path(), ec);
     }
   }
+  // The session's robots show their stored mappings and plans (what an acceptance binds); the
+  // hands of options.robots that the session lacks are mapped for this report only.
+  struct ShownRobot {
+    std::unique_ptr<RobotSystem> system;
+    TaskTranslation translation;
+    bool in_session = false;
+  };
+  std::vector<ShownRobot> robots_shown;
+  for (std::size_t i = 0; i < session.robots.size() && i < r.robots.size(); ++i) {
+    ShownRobot sr;
+    sr.system = RobotSystem::Load(ResolveSessionRobot(stored, i));
+    sr.translation = r.robots[i];
+    CheckTranslationFits(*sr.system, sr.translation, session_path.filename().string() + ": results.robots[" + std::to_string(i) + "]");
+    sr.in_session = true;
+    robots_shown.push_back(std::move(sr));
+  }
   for (const std::string& hand_name : options.robots) {
     RobotSystemOptions ro;
     ro.arm = options.robot_arm;
     ro.hand = hand_name;
-    const std::unique_ptr<RobotSystem> robot = RobotSystem::Load(ro);
-    const TaskTranslation t = TranslateTask(*robot, inputs, r);
-    const std::string folder = "robot_" + robot->hand_name();
+    ShownRobot sr;
+    sr.system = RobotSystem::Load(ro);
+    const bool duplicate = std::any_of(robots_shown.begin(), robots_shown.end(), [&](const ShownRobot& x) {
+      return x.in_session && x.system->hand_name() == sr.system->hand_name() && x.system->arm_name() == sr.system->arm_name();
+    });
+    if (duplicate) continue;
+    sr.translation = TranslateTask(*sr.system, inputs, r);
+    robots_shown.push_back(std::move(sr));
+  }
+  for (const ShownRobot& sr : robots_shown) {
+    const std::unique_ptr<RobotSystem>& robot = sr.system;
+    const TaskTranslation& t = sr.translation;
+    // The model's name comes from a robot file (untrusted): only [A-Za-z0-9_-] reach a path or an id.
+    const std::string stem = MakeSafeFileStem(robot->hand_name());
+    const std::string folder = "robot_" + stem;
     const TranslationImages images = WriteTranslationImages(*robot, t, inputs, r, out_dir / folder, options.renderer);
     for (const std::filesystem::path& f : images.files) result.images.push_back(f);
     std::vector<MappedGrasp> grasps;
@@ -539,14 +566,15 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
     std::filesystem::remove(out_dir / folder / "plan.json.bak", ec);
     result.robot_plans.push_back(plan_file);
     const std::string robot_title = t.arm_name + " + " + t.hand_name;
+    const std::string where = sr.in_session ? "; kept in the session" : "; this report only, not in the session";
     if (t.plan.feasible) {
       page.summary.push_back({"Robot plan (" + robot_title + ")",
                               "feasible: " + std::to_string(t.plan.points.size()) + " states, " +
                                   Fixed(t.plan.duration, 1) + " s of motion, " + std::to_string(t.plan.skills.size()) +
                                   " skill call(s); hand mounted " + t.mount + (t.arm_placed_automatically ? ", arm placed automatically" : "") +
-                                  " (" + folder + "/plan.json)"});
+                                  " (" + folder + "/plan.json)" + where});
     } else {
-      page.summary.push_back({"Robot plan (" + robot_title + ")", "infeasible: " + t.plan.reason});
+      page.summary.push_back({"Robot plan (" + robot_title + ")", "infeasible: " + t.plan.reason + where});
       int anchor_subtask = 0;
       if (t.plan.reason.rfind("subtask ", 0) == 0) anchor_subtask = std::atoi(t.plan.reason.c_str() + 8);
       page.flags.push_back({ReviewFlagLevel::kWarning, "Robot plan for " + robot_title + " is infeasible: " + t.plan.reason,
@@ -581,7 +609,7 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
       const ExecutionMedia media = WriteExecutionMedia(*robot, t, inputs, r, out_dir / folder, options.renderer,
                                                        options.video, options.video_fps);
       ReviewRobotSection rs;
-      rs.id = "robot-" + robot->hand_name();
+      rs.id = "robot-" + stem;
       rs.title = robot_title;
       rs.facts.push_back({"Plan", std::to_string(t.plan.points.size()) + " states, " + Fixed(t.plan.duration, 1) +
                                       " s of motion, " + std::to_string(t.plan.skills.size()) + " skill call(s)"});

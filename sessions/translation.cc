@@ -15,6 +15,8 @@
 #include "core/puma560.h"
 #include "core/surface_sampling.h"
 #include "io/assets.h"
+#include "io/content_hash.h"
+#include "io/model_reference.h"
 #include "io/robot_description.h"
 #include "sessions/review.h"
 
@@ -22,6 +24,13 @@ namespace pbd {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Every digit of a double (a digest key: equal text ⇔ equal value).
+std::string ExactText(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
 
 double MsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -398,10 +407,24 @@ Eigen::Isometry3d CalcHumanToRobotHand(const HandModel& human, const RobotModel&
 }
 
 TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& inputs, const SessionResults& results,
-                              const TranslationParams& params) {
+                              const TranslationParams& params, const TranslationReuse* reuse,
+                              TranslationRunReport* report) {
   TaskTranslation out;
   out.arm_name = robot.arm_name();
   out.hand_name = robot.hand_name();
+  TranslationRunReport local_report;
+  TranslationRunReport& run = report != nullptr ? *report : local_report;
+  run = {};
+  if (reuse != nullptr) {
+    out.robot_digest = reuse->robot_digest;
+    // The plan reads the robot and every human result (the recording, the overrides, the
+    // parameters, pbd: the human digest) — and nothing else (the defaults of TranslationParams
+    // are pbd's, in its version).
+    out.plan_digest = CalcContentHash(std::string("plan|").append(reuse->robot_digest).append("|").append(reuse->human_digest));
+  }
+  const TaskTranslation* previous =
+      reuse != nullptr && reuse->previous != nullptr && reuse->previous->robot_digest == reuse->robot_digest ? reuse->previous
+                                                                                                             : nullptr;
   const Demonstration demo = MakeDemonstrationWithObjectMotion(inputs.demo, results);
   const int n = static_cast<int>(demo.frames.size());
   std::map<std::size_t, ObjectData> objects;
@@ -443,7 +466,34 @@ TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& in
                        std::to_string(sub.grasp_frame) + ".." + std::to_string(sub.ungrasp_frame) +
                        ": expected inside the recording's " + std::to_string(n) + " frames");
     }
-    if (sub.object.id.empty() || object_index == inputs.objects.size() || inputs.collision[object_index] == nullptr) {
+    if (reuse != nullptr) {
+      // What this mapping reads: the robot, the subtask's own inputs, the label in force, where
+      // the object is at the recognition frame (earlier subtasks may have moved it) and the table.
+      std::string key = "mapping|";
+      for (const std::string& part : {reuse->robot_digest, sub.input_digest, st.grasp_label,
+                                      std::to_string(sub.label.n_fingers), ExactText(table_z)}) {
+        key.append(part).append("|");
+      }
+      if (sub.grasp && sub.grasp->frame >= 0 && sub.grasp->frame < n) {
+        if (const Eigen::Isometry3d* X = FindObjectPose(demo.frames[static_cast<std::size_t>(sub.grasp->frame)], sub.object.id)) {
+          for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 4; ++c) key.append(",").append(ExactText(X->matrix()(r, c)));
+          }
+        }
+      }
+      st.input_digest = CalcContentHash(key);
+    }
+    const SubtaskTranslation* stored = nullptr;
+    if (previous != nullptr) {
+      for (const SubtaskTranslation& p : previous->subtasks) {
+        if (p.subtask == sub.subtask && p.input_digest == st.input_digest) stored = &p;
+      }
+    }
+    if (stored != nullptr) {
+      st = *stored;
+      st.mapping_ms = 0;
+      run.reused.push_back(sub.subtask);
+    } else if (sub.object.id.empty() || object_index == inputs.objects.size() || inputs.collision[object_index] == nullptr) {
       st.grasp.feasible = false;
       st.grasp.reason = "no grasped object with a model";
     } else if (!sub.grasp) {
@@ -486,6 +536,7 @@ TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& in
         }
       }
     }
+    if (stored == nullptr) run.remapped.push_back(sub.subtask);
     st.mapping_ms = MsSince(start);
     if (!st.grasp.feasible && failure.empty()) {
       failure = "subtask " + std::to_string(sub.subtask) + ": grasp mapping infeasible: " + st.grasp.reason;
@@ -534,6 +585,16 @@ TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& in
   if (plan_input.subtasks.empty()) {
     out.plan.feasible = false;
     out.plan.reason = "no subtasks to plan";
+    return out;
+  }
+  if (previous != nullptr && run.remapped.empty() && previous->plan_digest == out.plan_digest) {
+    // Nothing the plan read has changed: the stored plan stands.
+    out.X_WA = previous->X_WA;
+    out.arm_placed_automatically = previous->arm_placed_automatically;
+    out.mount = previous->mount;
+    out.mount_index = previous->mount_index;
+    out.plan = previous->plan;
+    run.replanned = false;
     return out;
   }
 
@@ -711,6 +772,61 @@ TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& in
   }
   out.planning_ms = MsSince(start);
   return out;
+}
+
+void CheckTranslationFits(const RobotSystem& robot, const TaskTranslation& t, const std::string& source) {
+  const int arm_n = robot.arm().num_positions();
+  const int hand_n = robot.hand().num_positions();
+  const auto fail = [&](const std::string& what) {
+    throw InputError(source + ": " + what + " (" + robot.arm_name() + ": " + std::to_string(arm_n) + " positions, " +
+                     robot.hand_name() + ": " + std::to_string(hand_n) + ")");
+  };
+  if (t.mount_index < 0 || t.mount_index >= static_cast<int>(robot.mounts().size())) fail("mount index out of range");
+  for (const SubtaskTranslation& s : t.subtasks) {
+    if (s.grasp.feasible && s.grasp.q.size() != hand_n) {
+      fail("subtask " + std::to_string(s.subtask) + ": the grasp has " + std::to_string(s.grasp.q.size()) + " hand positions");
+    }
+    for (const RobotContact& c : s.grasp.contacts) {
+      if (c.link < -1 || c.link >= static_cast<int>(robot.hand().links().size())) {
+        fail("subtask " + std::to_string(s.subtask) + ": a contact names link " + std::to_string(c.link));
+      }
+    }
+  }
+  for (const TrajectoryPoint& p : t.plan.points) {
+    if (p.q_arm.size() != arm_n || p.q_hand.size() != hand_n) fail("a trajectory state does not have one position per joint");
+  }
+}
+
+RobotSystemOptions ResolveRobotTarget(const RobotTarget& target, const std::filesystem::path& session_dir,
+                                      const std::string& source, const std::string& field) {
+  const auto resolve = [&](const std::string& name, const char* which) {
+    if (name.find('/') == std::string::npos && name.find(".json") == std::string::npos) return name;  // bundled
+    return ResolveSessionPath(session_dir, name, source, field + "." + which).string();
+  };
+  RobotSystemOptions o;
+  o.arm = resolve(target.arm, "arm");
+  o.hand = resolve(target.hand, "hand");
+  o.mount = target.mount;
+  if (target.arm_base) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = *target.arm_base;
+    o.X_WA = X;
+  }
+  return o;
+}
+
+std::string CalcRobotDigest(const RobotTarget& target, const RobotSystemOptions& resolved) {
+  std::string key = "robot|";
+  for (const std::string& part : {target.arm, target.hand, target.mount}) key.append(part).append("|");
+  if (target.arm_base) {
+    for (int i = 0; i < 3; ++i) key.append(ExactText((*target.arm_base)[i])).append(",");
+  }
+  for (const std::string& name : {resolved.arm, resolved.hand}) {
+    for (const std::filesystem::path& file : ListRobotFiles(ResolveRobotFile(name))) {
+      key.append("|").append(file.filename().string()).append("=").append(CalcFileHash(file));
+    }
+  }
+  return CalcContentHash(key);
 }
 
 }  // namespace pbd

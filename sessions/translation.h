@@ -19,6 +19,7 @@
 #include "core/robot_model.h"
 #include "core/robot_plan.h"
 #include "core/session.h"
+#include "core/task_translation.h"
 #include "sessions/pipeline.h"
 
 namespace pbd {
@@ -83,33 +84,45 @@ struct TranslationParams {
   double surface_spacing = 0.003;  ///< m; Kang §7.6: object points 1–3 mm apart
 };
 
-struct SubtaskTranslation {
-  int subtask = 0;
-  std::string object_id;
-  std::string grasp_label;   ///< GraspTypeId of the label in force
-  MappedGrasp grasp;         ///< at the recognition frame, in W
-  int grasp_frame = 0;       ///< the recognition frame the grasp was mapped at
-  double mapping_ms = 0;
+/// What a session re-run may reuse (docs/sessions.md "Re-running only what a change affects").
+struct TranslationReuse {
+  std::string robot_digest;                   ///< CalcRobotDigest of the robot
+  std::string human_digest;                   ///< the human results' digest (RunPipeline's)
+  const TaskTranslation* previous = nullptr;  ///< the stored results of the same robot, or null
 };
 
-struct TaskTranslation {
-  std::string arm_name;
-  std::string hand_name;
-  Eigen::Isometry3d X_WA = Eigen::Isometry3d::Identity();
-  bool arm_placed_automatically = false;
-  std::string mount;          ///< the mount planned with
-  int mount_index = 0;        ///< into RobotSystem::mounts()
-  std::vector<SubtaskTranslation> subtasks;
-  RobotPlan plan;
-  double planning_ms = 0;
-  std::vector<std::string> warnings;  ///< one line each (e.g. a subtask without a recognised grasp)
+/// Which subtasks a run mapped again and which mappings it took from the stored results.
+struct TranslationRunReport {
+  std::vector<int> remapped;
+  std::vector<int> reused;
+  bool replanned = true;  ///< false: the stored plan was kept (nothing it read changed)
 };
 
 /// Maps every subtask's grasp and plans the task. A subtask without a grasped object or a
 /// recognised grasp makes the plan infeasible with that reason (nothing is silently skipped).
 /// Throws InputError for results that do not fit the inputs.
+/// With `reuse`, the result carries its digests (SubtaskTranslation::input_digest,
+/// TaskTranslation::robot_digest and plan_digest) and a stored mapping (plan) whose digest is
+/// unchanged is taken as it is instead of being computed again.
 TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& inputs, const SessionResults& results,
-                              const TranslationParams& params = {});
+                              const TranslationParams& params = {}, const TranslationReuse* reuse = nullptr,
+                              TranslationRunReport* report = nullptr);
+
+/// Checks that a stored translation fits the robot (position counts of every grasp and trajectory
+/// state, the mount index), so drawing it cannot index out of range. Throws InputError
+/// "<source>: ..." naming what does not fit.
+void CheckTranslationFits(const RobotSystem& robot, const TaskTranslation& translation, const std::string& source);
+
+/// The robot files a session's target names: a bundled name (no '/' and no ".json") in the assets;
+/// any other path relative to the session's folder and inside it, or "asset:<path>" (the rule of
+/// the recording's path; docs/sessions.md "Paths"). Throws InputError naming the field
+/// ("robots[0].hand") for a path outside both places.
+RobotSystemOptions ResolveRobotTarget(const RobotTarget& target, const std::filesystem::path& session_dir,
+                                      const std::string& source, const std::string& field);
+
+/// The digest of a robot: the target as the session states it and the bytes of the arm's and the
+/// hand's robot and description files (not their meshes). Throws InputError for a missing file.
+std::string CalcRobotDigest(const RobotTarget& target, const RobotSystemOptions& resolved);
 
 /// Kang §7.5: the robot hand's base relative to the human hand frame H when the robot's pivot frame
 /// sits on the human palm's pivot (centre of the volar palm surface, z out of the palm, x from the

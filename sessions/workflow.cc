@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <system_error>
@@ -54,19 +55,75 @@ SessionOverrides MergeEdit(const SessionOverrides& base, const OverrideEdit& edi
   return o;
 }
 
-// Re-runs the pipeline over `session` (its overrides and parameters) and stores the new results.
-PipelineRunReport Rerun(const PipelineInputs& inputs, Session* session) {
-  PipelineRunReport report;
-  SessionResults results =
-      RunPipeline(inputs, session->overrides, session->provenance.params, PbdVersion(), &session->results, &report);
-  session->results = std::move(results);
-  session->recording.content_hash = inputs.content_hash;
-  session->recording.frames = static_cast<int>(inputs.demo.frames.size());
-  session->provenance.pbd_version = PbdVersion();
-  return report;
+// The results digest with the robots: their targets and file digests (CalcSessionDigest).
+std::string CombineDigest(const std::string& human_digest, const std::vector<RobotTarget>& robots,
+                          const std::vector<std::string>& robot_digests) {
+  if (robots.empty()) return human_digest;  // version 1's digest: a migrated session stays fresh
+  std::string key = human_digest + "|robots|" + CanonicalRobotTargetsJson(robots);
+  for (const std::string& d : robot_digests) key += "|" + d;
+  return CalcContentHash(key);
+}
+
+// Re-runs everything over the session (its overrides, parameters and robots), reusing what is
+// unchanged, and stores the new results.
+void Rerun(const PipelineInputs& inputs, StoredSession* stored, ChangeReport* report) {
+  Session& session = stored->session;
+  SessionResults results = ComputeSessionResults(*stored, inputs, &session.results, report);
+  session.results = std::move(results);
+  session.recording.content_hash = inputs.content_hash;
+  session.recording.frames = static_cast<int>(inputs.demo.frames.size());
+  session.provenance.pbd_version = PbdVersion();
 }
 
 }  // namespace
+
+RobotSystemOptions ResolveSessionRobot(const StoredSession& stored, std::size_t i) {
+  return ResolveRobotTarget(stored.session.robots.at(i), SessionDir(stored.path), SessionSource(stored.path),
+                            "robots[" + std::to_string(i) + "]");
+}
+
+std::string CalcSessionDigest(const StoredSession& stored, const PipelineInputs& inputs) {
+  const Session& s = stored.session;
+  const std::string human = CalcResultsDigest(inputs.content_hash, s.overrides, s.provenance.params, PbdVersion());
+  std::vector<std::string> digests;
+  for (std::size_t i = 0; i < s.robots.size(); ++i) digests.push_back(CalcRobotDigest(s.robots[i], ResolveSessionRobot(stored, i)));
+  return CombineDigest(human, s.robots, digests);
+}
+
+SessionResults ComputeSessionResults(const StoredSession& stored, const PipelineInputs& inputs,
+                                     const SessionResults* previous, ChangeReport* report) {
+  const Session& s = stored.session;
+  PipelineRunReport run;
+  SessionResults r = RunPipeline(inputs, s.overrides, s.provenance.params, PbdVersion(), previous, &run);
+  if (report != nullptr) {
+    report->run = run;
+    report->robots.clear();
+  }
+  if (s.robots.empty()) return r;
+  const std::string human_digest = r.digest;
+  // The translator plans from the results as a later reading of the session will hold them, so a
+  // plan made now and one made from the saved file agree to the bit (io/session_json.h).
+  const SessionResults planned_from = RoundTripSessionResults(r);
+  std::vector<std::string> digests;
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const RobotSystemOptions options = ResolveSessionRobot(stored, i);
+    TranslationReuse reuse;
+    reuse.robot_digest = CalcRobotDigest(s.robots[i], options);
+    reuse.human_digest = human_digest;
+    if (previous != nullptr) {
+      for (const TaskTranslation& t : previous->robots) {
+        if (t.robot_digest == reuse.robot_digest) reuse.previous = &t;
+      }
+    }
+    const std::unique_ptr<RobotSystem> system = RobotSystem::Load(options);
+    TranslationRunReport tr;
+    r.robots.push_back(TranslateTask(*system, inputs, planned_from, {}, &reuse, &tr));
+    if (report != nullptr) report->robots.emplace_back(system->hand_name(), tr);
+    digests.push_back(reuse.robot_digest);
+  }
+  r.digest = CombineDigest(human_digest, s.robots, digests);
+  return r;
+}
 
 StoredSession LoadSession(const std::filesystem::path& path) {
   StoredSession s;
@@ -134,7 +191,8 @@ StoredSession AnalyzeRecording(const std::filesystem::path& recording, const std
   s.recording.duration_s = inputs.demo.frames.empty() ? 0.0 : inputs.demo.frames.back().t - inputs.demo.frames.front().t;
   s.provenance.created_at = CurrentTimestamp();
   s.provenance.params = options.params;
-  Rerun(inputs, &s);
+  s.robots = options.robots;
+  Rerun(inputs, &stored, nullptr);
   if (std::filesystem::exists(session_path, ec)) stored.file_hash = CalcContentHash(ReadFileBytes(session_path));
   if (!session_path.parent_path().empty()) std::filesystem::create_directories(session_path.parent_path(), ec);
   SaveSession(&stored);
@@ -151,18 +209,20 @@ ChangeReport ApplyOverrides(const std::filesystem::path& session_path, const Ove
   stored.session.overrides = MergeEdit(before.overrides, edit);
   const PipelineInputs inputs = LoadSessionInputs(stored);
   ChangeReport report;
-  report.run = Rerun(inputs, &stored.session);  // throws for overrides that do not fit; nothing written
+  Rerun(inputs, &stored, &report);  // throws for overrides that do not fit; nothing written
   report.changes = DiffSessions(before, stored.session);
   SaveSession(&stored);
   return report;
 }
 
-ChangeReport RefreshSession(const std::filesystem::path& session_path) {
+ChangeReport RefreshSession(const std::filesystem::path& session_path,
+                            const std::optional<std::vector<RobotTarget>>& robots) {
   StoredSession stored = LoadSession(session_path);
   const Session before = stored.session;
+  if (robots) stored.session.robots = *robots;
   const PipelineInputs inputs = LoadSessionInputs(stored);
   ChangeReport report;
-  report.run = Rerun(inputs, &stored.session);
+  Rerun(inputs, &stored, &report);
   report.changes = DiffSessions(before, stored.session);
   SaveSession(&stored);
   return report;
@@ -178,8 +238,7 @@ void DecideSession(const std::filesystem::path& session_path, AcceptanceState st
   StoredSession stored = LoadSession(session_path);
   Session& s = stored.session;
   const PipelineInputs inputs = LoadSessionInputs(stored);
-  if (inputs.content_hash != s.recording.content_hash ||
-      CalcResultsDigest(inputs.content_hash, s.overrides, s.provenance.params, PbdVersion()) != s.results.digest) {
+  if (inputs.content_hash != s.recording.content_hash || CalcSessionDigest(stored, inputs) != s.results.digest) {
     throw InputError(session_path.string() +
                      ": the results are stale (the recording, the overrides or pbd changed); run 'pbd refresh' and "
                      "review again before deciding");
@@ -223,12 +282,12 @@ std::vector<std::string> CheckEmitGate(const StoredSession& stored, const Pipeli
     why.push_back("the recording changed since the analysis (" + s.recording.content_hash + " → " +
                   inputs.content_hash + "); run 'pbd refresh'");
   }
-  const std::string digest = CalcResultsDigest(inputs.content_hash, s.overrides, s.provenance.params, PbdVersion());
+  const std::string digest = CalcSessionDigest(stored, inputs);
   if (digest != s.results.digest) {
-    why.push_back("the results are stale: the overrides, the parameters or pbd changed after they were computed; run "
-                  "'pbd refresh'");
+    why.push_back("the results are stale: the overrides, the parameters, the robots or pbd changed after they were "
+                  "computed; run 'pbd refresh'");
   } else {
-    const SessionResults fresh = RunPipeline(inputs, s.overrides, s.provenance.params, PbdVersion());
+    const SessionResults fresh = ComputeSessionResults(stored, inputs, nullptr);
     Session a = s;
     Session b = s;
     b.results = fresh;
@@ -304,9 +363,30 @@ CommandsFile MakeCommandsFile(const StoredSession& stored, const PipelineInputs&
   return c;
 }
 
-void EmitCommands(const std::filesystem::path& session_path, const std::filesystem::path& out,
-                  const std::optional<RobotSystemOptions>& robot) {
+void EmitCommands(const std::filesystem::path& session_path, const std::filesystem::path& out, const std::string& hand) {
   const StoredSession stored = LoadSession(session_path);
+  const Session& s = stored.session;
+  // Which robot: one the session was analysed with, so its plan is the one reviewed and accepted.
+  std::string robots_named;
+  for (std::size_t i = 0; i < s.robots.size(); ++i) robots_named += (i ? ", " : "") + s.robots[i].hand;
+  const TaskTranslation* robot = nullptr;
+  if (hand.empty()) {
+    if (s.robots.size() > 1) {
+      throw InputError(session_path.string() + ": not emitted: the session has " + std::to_string(s.robots.size()) +
+                       " robots (" + robots_named + "); choose one with --hand");
+    }
+    if (s.robots.size() == 1) robot = &s.results.robots[0];
+  } else {
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      if (s.robots[i].hand == hand || s.results.robots[i].hand_name == hand) robot = &s.results.robots[i];
+    }
+    if (robot == nullptr) {
+      throw InputError(session_path.string() + ": not emitted: the robot hand '" + hand +
+                       "' is not one of the session's robots (" + (robots_named.empty() ? "none" : robots_named) +
+                       "): map the task onto it with 'pbd refresh " + session_path.string() + " --robot " + hand +
+                       "', review the plan and accept it, then emit");
+    }
+  }
   const PipelineInputs inputs = LoadSessionInputs(stored);
   const std::vector<std::string> why = CheckEmitGate(stored, inputs);
   if (!why.empty()) {
@@ -315,24 +395,23 @@ void EmitCommands(const std::filesystem::path& session_path, const std::filesyst
     throw InputError(msg);
   }
   CommandsFile file = MakeCommandsFile(stored, inputs);
-  if (!robot) {
+  if (robot == nullptr) {
     WriteFileAtomic(out, WriteCommandsJson(file));
     return;
   }
-  const std::unique_ptr<RobotSystem> system = RobotSystem::Load(*robot);
-  const TaskTranslation translation = TranslateTask(*system, inputs, stored.session.results);
-  if (!translation.plan.feasible) {
-    throw InputError(session_path.string() + ": not emitted: robot plan infeasible: " + translation.plan.reason);
+  if (!robot->plan.feasible) {
+    throw InputError(session_path.string() + ": not emitted: the robot plan (" + robot->arm_name + " + " + robot->hand_name +
+                     ") is infeasible: " + robot->plan.reason);
   }
   PlanApproval approval;
-  const Acceptance& a = stored.session.acceptance;
+  const Acceptance& a = s.acceptance;
   approval.accepted = a.state == AcceptanceState::kAccepted;
   approval.by = a.by;
   approval.at = a.at;
   approval.results_digest = a.digest;
   std::vector<MappedGrasp> grasps;
-  for (const SubtaskTranslation& st : translation.subtasks) grasps.push_back(st.grasp);
-  file.robot = MakeRobotCommands(translation.arm_name, translation.hand_name, translation.plan, grasps, approval);
+  for (const SubtaskTranslation& st : robot->subtasks) grasps.push_back(st.grasp);
+  file.robot = MakeRobotCommands(robot->arm_name, robot->hand_name, robot->plan, grasps, approval);
   std::filesystem::path csv = out;
   csv.replace_extension(".csv");
   WriteFileAtomic(out, WriteCommandsJson(file));
@@ -392,6 +471,39 @@ std::vector<std::string> DiffSessions(const Session& before, const Session& afte
     if (x.acceptance.state != y.acceptance.state) {
       d.push_back(p + "acceptance " + Arrow(AcceptanceStateName(x.acceptance.state), AcceptanceStateName(y.acceptance.state)));
     }
+  }
+  // The robots: added or removed, each plan's outcome, each subtask's mapped grasp.
+  const auto plan_text = [](const TaskTranslation& t) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "feasible, %.2f s", t.plan.duration);
+    return t.plan.feasible ? std::string(buf) : "infeasible (" + t.plan.reason + ")";
+  };
+  const auto grasp_text = [](const MappedGrasp& g) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, ", ε %.3f", g.quality.epsilon);
+    return std::string(RobotGraspKindName(g.kind)) + (g.feasible ? std::string(buf) : " infeasible (" + g.reason + ")");
+  };
+  for (const TaskTranslation& t : a.robots) {
+    if (std::none_of(b.robots.begin(), b.robots.end(), [&](const TaskTranslation& u) { return u.hand_name == t.hand_name; })) {
+      d.push_back("robot " + t.hand_name + ": removed");
+    }
+  }
+  for (const TaskTranslation& u : b.robots) {
+    const auto it = std::find_if(a.robots.begin(), a.robots.end(), [&](const TaskTranslation& t) { return t.hand_name == u.hand_name; });
+    const std::string p = "robot " + u.hand_name + ": ";
+    if (it == a.robots.end()) {
+      d.push_back(p + "added (plan " + plan_text(u) + ")");
+      continue;
+    }
+    const TaskTranslation& t = *it;
+    for (const SubtaskTranslation& y : u.subtasks) {
+      for (const SubtaskTranslation& x : t.subtasks) {
+        if (x.subtask == y.subtask && grasp_text(x.grasp) != grasp_text(y.grasp)) {
+          d.push_back(p + "subtask " + std::to_string(y.subtask) + " grasp " + Arrow(grasp_text(x.grasp), grasp_text(y.grasp)));
+        }
+      }
+    }
+    if (plan_text(t) != plan_text(u)) d.push_back(p + "plan " + Arrow(plan_text(t), plan_text(u)));
   }
   if (before.acceptance.state != after.acceptance.state) {
     d.push_back("task acceptance: " + Arrow(AcceptanceStateName(before.acceptance.state),

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,8 @@ PipelineInputs LoadSessionInputs(const StoredSession& stored);
 
 struct AnalyzeOptions {
   PipelineParams params;
+  /// The robots to map the task onto (Kang §7; docs/sessions.md "Robots"); empty: none.
+  std::vector<RobotTarget> robots;
   bool overwrite = false;  ///< replace an existing session (its overrides and acceptance are lost)
 };
 
@@ -53,6 +56,8 @@ StoredSession AnalyzeRecording(const std::filesystem::path& recording, const std
 /// What a change did.
 struct ChangeReport {
   PipelineRunReport run;
+  /// Per robot of the session (its hand's name): the subtasks mapped again and those reused.
+  std::vector<std::pair<std::string, TranslationRunReport>> robots;
   std::vector<std::string> changes;  ///< DiffSessions of before and after
 };
 
@@ -64,8 +69,25 @@ struct ChangeReport {
 ChangeReport ApplyOverrides(const std::filesystem::path& session_path, const OverrideEdit& edit);
 
 /// Re-runs the pipeline against the current recording, overrides and parameters (after a hand edit
-/// of the overrides, or a new pbd) and saves.
-ChangeReport RefreshSession(const std::filesystem::path& session_path);
+/// of the overrides, or a new pbd) and saves. With `robots`, the session's robots are replaced by
+/// those first (an empty list removes them); the mappings of robots kept are reused.
+ChangeReport RefreshSession(const std::filesystem::path& session_path,
+                            const std::optional<std::vector<RobotTarget>>& robots = std::nullopt);
+
+/// The robot files of the session's i-th robot (ResolveRobotTarget with the session's folder).
+RobotSystemOptions ResolveSessionRobot(const StoredSession& stored, std::size_t i);
+
+/// The digest the session's results must carry to be fresh: CalcResultsDigest of its inputs and,
+/// when it has robots, their targets and the digests of their files (CalcRobotDigest). Throws
+/// InputError for a robot file that cannot be read or lies outside the session's folder.
+std::string CalcSessionDigest(const StoredSession& stored, const PipelineInputs& inputs);
+
+/// The results of the session's inputs, recomputed: the pipeline, then the translator for every
+/// robot of the session. `previous` (may be null): results to reuse where their inputs are
+/// unchanged (subtask recognitions, mappings, plans); null gives a run from scratch. Throws
+/// InputError like RunPipeline and for robots that cannot be loaded.
+SessionResults ComputeSessionResults(const StoredSession& stored, const PipelineInputs& inputs,
+                                     const SessionResults* previous, ChangeReport* report = nullptr);
 
 /// `pbd accept` / `pbd reject`: records the decision for the whole task (subtask 0) or one subtask,
 /// bound to the current results (Acceptance::digest). Throws InputError when the results are stale
@@ -83,12 +105,15 @@ std::vector<std::string> CheckEmitGate(const StoredSession& stored, const Pipeli
 
 /// `pbd emit`: the robot commands file (docs/sessions.md "Commands"). Throws InputError listing
 /// CheckEmitGate's reasons when the session may not be emitted.
-/// With `robot`, the task translator (sessions/translation.h) maps the grasps onto that arm and
-/// hand and plans the motion; the commands file then carries the "robot" block and the trajectory
-/// is also written as CSV next to it (`out` with the extension ".csv"). An infeasible plan is
-/// refused with its reason and nothing is written.
+/// The robot block carries the plan the operator accepted: one of the session's robots
+/// (docs/sessions.md "Robots"). `hand` picks it by its hand (as the session names it, or the
+/// model's name); empty: the session's only robot, none when it has no robots. A hand the session
+/// was not analysed with, or a choice among several robots left open, is refused: a plan nobody
+/// reviewed is never emitted. With a robot the commands file carries the "robot" block and the
+/// trajectory is also written as CSV next to it (`out` with the extension ".csv"); an infeasible
+/// plan is refused with its reason and nothing is written.
 void EmitCommands(const std::filesystem::path& session_path, const std::filesystem::path& out,
-                  const std::optional<RobotSystemOptions>& robot = std::nullopt);
+                  const std::string& hand = "");
 
 /// The translator on a session (`pbd plan`): its results as they stand (stale results are used as
 /// they are; the caller says so). Throws InputError for a session or robot that cannot be read.

@@ -169,9 +169,13 @@ const robotFiles = [];
 check(robotFiles.length >= 11, `${robotFiles.length} robot files`);
 for (const f of robotFiles) validate('robot', f);
 
-// A feasible plan end to end: the bundled pick-and-place onto the PUMA 560 with the Utah/MIT hand.
+// A feasible plan end to end: the bundled pick-and-place onto the PUMA 560 with the Utah/MIT hand,
+// the mapping and the plan kept in the session (its schema covers them), the accepted plan emitted.
 fs.copyFileSync(path.join(root, 'assets', 'recordings', 'pick_and_place_cylinder.json'), path.join(scratch, 'pick.json'));
-run('analyze', 'pick.json', '-o', 'pick.session.json');
+run('analyze', 'pick.json', '-o', 'pick.session.json', '--robot', 'utah_mit_hand');
+const robotSession = validate('session', path.join(scratch, 'pick.session.json'));
+check(robotSession.robots.length === 1 && robotSession.results.robots.length === 1 &&
+      robotSession.results.robots[0].plan.feasible, 'the session keeps the robot and its feasible plan');
 run('accept', 'pick.session.json', '--by', 'browser-test');
 run('emit', 'pick.session.json', '-o', 'pick.commands.json', '--hand', 'utah_mit_hand');
 const robotCommands = validate('commands', path.join(scratch, 'pick.commands.json'));
@@ -179,9 +183,11 @@ check(robotCommands.robot !== null && robotCommands.robot.feasible && robotComma
   `robot block with ${robotCommands.robot ? robotCommands.robot.trajectory.length : 0} trajectory points`);
 const csvLines = fs.readFileSync(path.join(scratch, 'pick.commands.csv'), 'utf8').trim().split('\n');
 check(csvLines.length === robotCommands.robot.trajectory.length + 1, 'the CSV has one row per trajectory point');
+check(robotCommands.robot.trajectory.length === robotSession.results.robots[0].plan.trajectory.length,
+      'the emitted trajectory is the one the session kept (the accepted plan)');
 
 // The report with a robot (Kang Fig. 90): its section, the execution snapshots and the video.
-run('review', 'pick.session.json', '-o', 'pick-report', '--robot', 'utah_mit_hand');
+run('review', 'pick.session.json', '-o', 'pick-report');
 consoleErrors.length = 0;
 await page.goto(pathToFileURL(path.join(scratch, 'pick-report', 'index.html')).href, { waitUntil: 'load' });
 await page.evaluate(async () => {

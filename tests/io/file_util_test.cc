@@ -46,5 +46,12 @@ TEST(FileUtilTest, ResolveRelative) {
   EXPECT_EQ(ResolveRelative("/a/b", "/x/y.obj"), std::filesystem::path("/x/y.obj"));
 }
 
+TEST(FileUtilTest, SafeFileStemKeepsNamesInsideTheFolder) {
+  EXPECT_EQ(MakeSafeFileStem("utah_mit_hand"), "utah_mit_hand");
+  EXPECT_EQ(MakeSafeFileStem("../../etc/x y"), "______etc_x_y");
+  EXPECT_EQ(MakeSafeFileStem("a\"<b>"), "a__b_");
+  EXPECT_EQ(MakeSafeFileStem(""), "_");
+}
+
 }  // namespace
 }  // namespace pbd

@@ -11,6 +11,20 @@ namespace {
 
 using ::testing::HasSubstr;
 
+// `text` with `from` replaced by `to` is refused with `message` in the error.
+void ExpectParseError(const std::string& text, const std::string& from, const std::string& to, const std::string& message) {
+  std::string t = text;
+  const size_t at = t.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  t.replace(at, from.size(), to);
+  try {
+    ParseSessionJson(t, "s.json");
+    ADD_FAILURE() << "expected InputError for " << to;
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(message));
+  }
+}
+
 Session MakeSession() {
   Session s;
   s.revision = 3;
@@ -90,24 +104,153 @@ TEST(SessionJsonTest, RoundTripsEveryField) {
 
 TEST(SessionJsonTest, UnknownKeysAndBadValuesAreErrorsNamingTheField) {
   const std::string text = WriteSessionJson(MakeSession());
-  auto expect = [&](const std::string& from, const std::string& to, const std::string& message) {
-    std::string t = text;
-    const size_t at = t.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    t.replace(at, from.size(), to);
-    try {
-      ParseSessionJson(t, "s.json");
-      ADD_FAILURE() << "expected InputError for " << to;
-    } catch (const InputError& e) {
-      EXPECT_THAT(e.what(), HasSubstr(message));
-    }
+  const auto expect = [&](const std::string& from, const std::string& to, const std::string& message) {
+    ExpectParseError(text, from, to, message);
   };
   expect("\"revision\": 3", "\"revision\": 3, \"colour\": 1", "unknown key 'colour'");
   expect("\"grasp_label\": \"tripod\"", "\"grasp_label\": \"fist\"", "grasp label 'fist': expected one of cylindrical_power");
   expect("\"state\": \"accepted\"", "\"state\": \"maybe\"", "unknown acceptance state 'maybe'");
-  expect("\"version\": 1", "\"version\": 2", "field 'version'");
+  expect("\"version\": 2", "\"version\": 3", "field 'version': expected a session format version from 1 to 2");
+  expect("\"robots\": []", "\"robots\": [{\"arm\": \"puma560\", \"hand\": \"x\", \"arm_base\": null, \"mount\": \"\"}]",
+         "field 'results.robots': expected one result per entry of 'robots' (1), got 0");
+  expect("\"robots\": []", "\"robots\": [{\"arm\": \"puma560\", \"hand\": \"x\", \"arm_base\": null, \"mount\": \"elbow\"}]",
+         "field 'robots[0].mount': expected \"wrist\"");
   expect("\"frame\": 8", "\"frame\": 8.5", "results.segmentation.breakpoints[0].frame");
   expect("\"finger\": 1", "\"finger\": 7", "results.subtasks[0].grasp.contacts[0].finger");
+}
+
+// A robot result with values that no short decimal writes exactly (a rotation from an axis-angle,
+// thirds): the file must still give them back to the bit.
+Session MakeSessionWithRobot() {
+  Session s = MakeSession();
+  RobotTarget target;
+  target.hand = "parallel_jaw_gripper";
+  target.arm_base = Eigen::Vector3d(0.1, -0.45, 0.3);
+  target.mount = "back";
+  s.robots = {target};
+  TaskTranslation t;
+  t.arm_name = "puma560";
+  t.hand_name = "parallel_jaw_gripper";
+  t.robot_digest = CalcContentHash("robot");
+  t.plan_digest = CalcContentHash("plan");
+  t.X_WA.linear() = Eigen::AngleAxisd(1.0 / 3.0, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  t.X_WA.translation() = Eigen::Vector3d(1.0 / 3.0, -2.0 / 7.0, 0.3);
+  t.mount = "back";
+  t.mount_index = 1;
+  SubtaskTranslation st;
+  st.subtask = 1;
+  st.input_digest = CalcContentHash("mapping");
+  st.object_id = "peg_2";
+  st.grasp_label = "tripod";
+  st.grasp_frame = 9;
+  st.grasp.kind = RobotGraspKind::kPrecision;
+  st.grasp.feasible = true;
+  st.grasp.X_WB.linear() = Eigen::AngleAxisd(2.0 / 3.0, Eigen::Vector3d(-1, 0.5, 2).normalized()).toRotationMatrix();
+  st.grasp.X_WB.translation() = Eigen::Vector3d(0.4 / 3.0, 0.1, std::sqrt(2.0) / 10);
+  st.grasp.q = Eigen::VectorXd::LinSpaced(2, 0.01 / 3.0, 0.02 / 7.0);
+  st.grasp.functional.assignments.push_back({{1}, 1.0, false, {0}});
+  st.grasp.functional.assignments.push_back({{2, 3}, 0.7 / 3.0, false, {1}});
+  st.grasp.functional.notes = {"a note"};
+  st.grasp.contacts.push_back({0, 3, Eigen::Vector3d(0.1 / 3.0, 0.2, 0.3), Eigen::Vector3d(0, 0.6, 0.8), -0.0001 / 3.0});
+  st.grasp.quality = {0.001 / 3.0, 2.0 / 3.0, 0.13 / 7.0, true};
+  st.grasp.iterations = 17;
+  t.subtasks = {st};
+  t.plan.feasible = true;
+  t.plan.arm_joint_names = {"a1", "a2"};
+  t.plan.hand_joint_names = {"h1", "h2"};
+  for (int k = 0; k < 3; ++k) {
+    TrajectoryPoint p;
+    p.t = k / 3.0;
+    p.q_arm = Eigen::Vector2d(k / 7.0, -k / 9.0);
+    p.q_hand = Eigen::Vector2d(0.01 / 3.0, 0.02);
+    p.qd_arm = Eigen::Vector2d(1.0 / 11.0, 0);
+    p.qd_hand = Eigen::Vector2d::Zero();
+    p.subtask = k == 0 ? 0 : 1;
+    p.phase = k == 0 ? "pregrasp" : "grasp";
+    p.frame = k == 2 ? 9 : -1;
+    t.plan.points.push_back(p);
+  }
+  t.plan.duration = 2.0 / 3.0;
+  t.plan.subtasks.push_back({1, true, "", 0.004 / 3.0, 0.0, 120});
+  SkillCall k;
+  k.name = "turn_screw";
+  k.subtask = 1;
+  k.turns = 2.5;
+  t.plan.skills = {k};
+  s.results.robots = {t};
+  return s;
+}
+
+TEST(SessionJsonTest, RobotResultsRoundTripToTheBit) {
+  const Session s = MakeSessionWithRobot();
+  const std::string text = WriteSessionJson(s);
+  const Session back = ParseSessionJson(text, "s.json");
+  EXPECT_EQ(WriteSessionJson(back), text);
+  ASSERT_EQ(back.robots.size(), 1u);
+  EXPECT_EQ(back.robots[0].hand, "parallel_jaw_gripper");
+  EXPECT_EQ(back.robots[0].arm_base, s.robots[0].arm_base);
+  EXPECT_EQ(back.robots[0].mount, "back");
+  ASSERT_EQ(back.results.robots.size(), 1u);
+  const TaskTranslation& a = s.results.robots[0];
+  const TaskTranslation& b = back.results.robots[0];
+  // Bit-identical, not merely close: a re-run reusing the stored grasp plans exactly as a fresh run.
+  EXPECT_EQ(b.X_WA.matrix(), a.X_WA.matrix());
+  EXPECT_EQ(b.subtasks[0].grasp.X_WB.matrix(), a.subtasks[0].grasp.X_WB.matrix());
+  EXPECT_EQ(b.subtasks[0].grasp.q, a.subtasks[0].grasp.q);
+  EXPECT_EQ(b.subtasks[0].grasp.contacts[0].gap, a.subtasks[0].grasp.contacts[0].gap);
+  EXPECT_EQ(b.subtasks[0].grasp.functional.assignments[1].human_fingers, (std::vector<int>{2, 3}));
+  EXPECT_EQ(b.plan.points[2].frame, 9);
+  EXPECT_EQ(b.plan.points[1].frame, -1);
+  EXPECT_EQ(b.plan.points[2].q_arm, a.plan.points[2].q_arm);
+  EXPECT_EQ(b.plan.points[1].t, a.plan.points[1].t);
+  EXPECT_EQ(b.plan.skills[0].turns, 2.5);
+  // Readable: a vector on one line, not one number per line.
+  EXPECT_THAT(text, HasSubstr("\"hand_joints\": [\"h1\", \"h2\"]"));
+  EXPECT_THAT(text, HasSubstr("\"arm_base\": [0.1, -0.45, 0.3]"));
+}
+
+TEST(SessionJsonTest, RobotResultsThatDoNotFitAreErrorsNamingTheField) {
+  const std::string text = WriteSessionJson(MakeSessionWithRobot());
+  const auto expect = [&](const std::string& from, const std::string& to, const std::string& message) {
+    ExpectParseError(text, from, to, message);
+  };
+  expect("\"kind\": \"precision\"", "\"kind\": \"pinch\"", "results.robots[0].subtasks[0].grasp.kind");
+  expect("\"hand_joints\": [\"h1\", \"h2\"]", "\"hand_joints\": [\"h1\"]",
+         "field 'results.robots[0].plan.trajectory[0].hand': expected 1 positions and velocities");
+  expect("\"t\": 0.6666666666666666", "\"t\": 0.1", "results.robots[0].plan.trajectory[2].t': expected a time after");
+  expect("\"mount_index\": 1", "\"mount_index\": -1", "results.robots[0].mount_index");
+  expect("\"iterations\": 17", "\"iterations\": 17, \"x\": 1", "unknown key 'x'");
+  expect("\"rotation\": [", "\"rotation\": [[2, 0, 0], ", "expected 3 rows of 3 numbers");
+}
+
+TEST(SessionJsonTest, VersionOneIsReadAndMigrated) {
+  // A version-1 session: no robots anywhere.
+  std::string text = WriteSessionJson(MakeSession());
+  const auto erase = [&](const std::string& what) {
+    const size_t at = text.find(what);
+    ASSERT_NE(at, std::string::npos) << what;
+    text.erase(at, what.size());
+  };
+  erase("  \"robots\": [],\n");
+  erase(",\n    \"robots\": []");
+  const std::string v2 = "\"version\": 2";
+  text.replace(text.find(v2), v2.size(), "\"version\": 1");
+  const Session s = ParseSessionJson(text, "old.json");
+  EXPECT_EQ(s.version, 2);  // written back as this version
+  EXPECT_TRUE(s.robots.empty());
+  EXPECT_TRUE(s.results.robots.empty());
+  EXPECT_EQ(s.results.digest, CalcContentHash("inputs"));  // kept: a fresh version-1 session stays fresh
+  EXPECT_EQ(WriteSessionJson(s), WriteSessionJson(MakeSession()));
+  // Version 1 knows no robots.
+  std::string with_robots = text;
+  const std::string key = "\"overrides\"";
+  with_robots.replace(with_robots.find(key), key.size(), "\"robots\": [], \"overrides\"");
+  try {
+    ParseSessionJson(with_robots, "old.json");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("unknown key 'robots'"));
+  }
 }
 
 TEST(SessionJsonTest, OverridesFileNullClearsAndAbsentKeeps) {

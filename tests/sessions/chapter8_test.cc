@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -21,13 +22,14 @@ namespace {
 class Chapter8Test : public ::testing::Test {
  protected:
   // Analyses the bundled recording in this test's own folder.
-  Session Analyze(bool adjust) {
+  Session Analyze(bool adjust, std::vector<RobotTarget> robots = {}) {
     dir_ = testing::MakeTempDir(std::string("chapter8_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     session_ = dir_ / "chapter8.session.json";
     std::filesystem::copy_file(testing::AssetDir() / "recordings/chapter8_peg_insertion.json",
                                dir_ / "chapter8_peg_insertion.json");
     AnalyzeOptions options;
     options.params.adjust_hand_pose = adjust;
+    options.robots = std::move(robots);
     return AnalyzeRecording(dir_ / "chapter8_peg_insertion.json", session_, options).session;
   }
   std::filesystem::path dir_, session_;
@@ -119,6 +121,56 @@ TEST_F(Chapter8Test, BothGraspsMapOntoEveryBundledHandAndTheGripperPlansTheTask)
       EXPECT_TRUE(t.plan.points.empty()) << hand;
     }
   }
+}
+
+// Issue 8's "a label change re-runs that subtask's mapping": the session keeps each subtask's
+// mapping keyed by what it read; a label override maps that subtask again and reuses the other's,
+// a refresh with nothing changed reuses everything (the plan too), and the results so made are
+// bit-identical to a run from scratch (the emit gate's check passes).
+TEST_F(Chapter8Test, ALabelChangeMapsOnlyThatSubtaskAgain) {
+  RobotTarget gripper;
+  gripper.hand = "parallel_jaw_gripper";
+  // The base the automatic placement finds for this task (one attempt: quick under the sanitizers).
+  gripper.arm_base = Eigen::Vector3d(-0.189, -0.2, 0.3);
+  gripper.mount = "wrist";
+  const Session analysed = Analyze(true, {gripper});
+  ASSERT_EQ(analysed.results.robots.size(), 1u);
+  const TaskTranslation& before = analysed.results.robots[0];
+  ASSERT_TRUE(before.plan.feasible) << before.plan.reason;
+  ASSERT_EQ(before.subtasks.size(), 2u);
+
+  OverrideEdit edit;
+  OverrideEdit::Subtask peg;
+  peg.subtask = 2;
+  peg.grasp_label = std::optional<GraspType>(GraspType::kTripod);
+  edit.subtasks.push_back(peg);
+  const ChangeReport changed = ApplyOverrides(session_, edit);
+  EXPECT_TRUE(changed.run.recomputed.empty());  // no recognition re-runs for a label
+  ASSERT_EQ(changed.robots.size(), 1u);
+  EXPECT_EQ(changed.robots[0].first, "parallel_jaw_gripper");
+  EXPECT_EQ(changed.robots[0].second.remapped, std::vector<int>{2});
+  EXPECT_EQ(changed.robots[0].second.reused, std::vector<int>{1});
+  EXPECT_TRUE(changed.robots[0].second.replanned);
+  const Session relabelled = LoadSession(session_).session;
+  const TaskTranslation& after = relabelled.results.robots[0];
+  EXPECT_EQ(after.subtasks[0].input_digest, before.subtasks[0].input_digest);
+  EXPECT_EQ(after.subtasks[0].grasp.X_WB.matrix(), before.subtasks[0].grasp.X_WB.matrix());
+  EXPECT_NE(after.subtasks[1].input_digest, before.subtasks[1].input_digest);
+  EXPECT_EQ(after.subtasks[1].grasp_label, "tripod");
+  EXPECT_NE(after.plan_digest, before.plan_digest);
+
+  // Nothing changed: everything reused, the session's results as they were.
+  const ChangeReport same = RefreshSession(session_);
+  ASSERT_EQ(same.robots.size(), 1u);
+  EXPECT_TRUE(same.robots[0].second.remapped.empty());
+  EXPECT_EQ(same.robots[0].second.reused, (std::vector<int>{1, 2}));
+  EXPECT_FALSE(same.robots[0].second.replanned);
+  EXPECT_TRUE(same.changes.empty());
+
+  // Made by reuse, the results are what a run from scratch gives, to the bit: the gate passes.
+  DecideSession(session_, AcceptanceState::kAccepted, 0, "ana", "");
+  const StoredSession stored = LoadSession(session_);
+  EXPECT_THAT(CheckEmitGate(stored, LoadSessionInputs(stored)), ::testing::IsEmpty());
 }
 
 }  // namespace

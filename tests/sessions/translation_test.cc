@@ -96,7 +96,7 @@ TEST(RobotSystemTest, HumanToRobotHandPutsThePivotOnThePalm) {
 // sanitizers, so only the tests that need a feasible plan use it.
 class TranslationTest : public ::testing::Test {
  protected:
-  void Analyze(bool adjust) {
+  void Analyze(bool adjust, std::vector<RobotTarget> robots = {}) {
     dir_ = testing::MakeTempDir(std::string("translation_") +
                                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
     session_ = dir_ / "pick.session.json";
@@ -104,15 +104,28 @@ class TranslationTest : public ::testing::Test {
                                dir_ / "pick_and_place_cylinder.json");
     AnalyzeOptions options;
     options.params.adjust_hand_pose = adjust;
+    options.robots = std::move(robots);
     AnalyzeRecording(dir_ / "pick_and_place_cylinder.json", session_, options);
   }
   std::filesystem::path dir_, session_;
 };
 
 TEST_F(TranslationTest, CylinderPowerGraspMapsOntoTheUtahMitHandAndEmits) {
-  Analyze(true);
+  RobotTarget utah;
+  utah.hand = "utah_mit_hand";
+  Analyze(true, {utah});
   const std::unique_ptr<RobotSystem> robot = RobotSystem::Load({});
-  const TaskTranslation t = TranslateSession(session_, *robot);
+  // The session keeps the mapping and the plan; read back they are what `pbd plan` computes from
+  // the saved session, to the bit (the translator plans from the results as the file holds them).
+  const Session saved = LoadSession(session_).session;
+  ASSERT_EQ(saved.results.robots.size(), 1u);
+  const TaskTranslation& t = saved.results.robots[0];
+  const TaskTranslation again = TranslateSession(session_, *robot);
+  ASSERT_EQ(again.plan.points.size(), t.plan.points.size());
+  for (std::size_t k = 0; k < t.plan.points.size(); ++k) {
+    ASSERT_EQ(again.plan.points[k].t, t.plan.points[k].t) << k;
+    ASSERT_EQ(again.plan.points[k].q_arm, t.plan.points[k].q_arm) << k;
+  }
   ASSERT_EQ(t.subtasks.size(), 1u);
   const SubtaskTranslation& st = t.subtasks[0];
   EXPECT_EQ(st.object_id, "cylinder");
@@ -162,10 +175,10 @@ TEST_F(TranslationTest, CylinderPowerGraspMapsOntoTheUtahMitHandAndEmits) {
   EXPECT_GT(t.plan.subtasks[0].checked_states, 100);
   EXPECT_GE(t.plan.subtasks[0].min_clearance, 0.0);
 
-  // Accepted, `emit --hand` writes the robot block and the CSV.
+  // Accepted, `emit` writes the session's robot's block and the CSV.
   DecideSession(session_, AcceptanceState::kAccepted, 0, "ana", "");
   const std::filesystem::path out = dir_ / "commands.json";
-  EmitCommands(session_, out, RobotSystemOptions{});
+  EmitCommands(session_, out);
   const std::string json = testing::ReadFile(out);
   EXPECT_THAT(json, HasSubstr("\"arm\": \"puma560\""));
   EXPECT_THAT(json, HasSubstr("\"hand\": \"utah_mit_hand\""));
@@ -178,35 +191,49 @@ TEST_F(TranslationTest, CylinderPowerGraspMapsOntoTheUtahMitHandAndEmits) {
 }
 
 
-TEST_F(TranslationTest, EmitWithAHandRefusesAnInfeasiblePlanAndWritesNothing) {
-  Analyze(false);
+TEST_F(TranslationTest, EmitRefusesAnInfeasiblePlanAndAHandNotInTheSession) {
+  RobotTarget far;
+  far.hand = "utah_mit_hand";
+  far.arm_base = Eigen::Vector3d(5.0, 5.0, 0.5);  // 7 m away: nothing is reachable
+  Analyze(false, {far});
   DecideSession(session_, AcceptanceState::kAccepted, 0, "ana", "");
-  RobotSystemOptions far;
-  Eigen::Isometry3d X_WA = Eigen::Isometry3d::Identity();
-  X_WA.translation() = Eigen::Vector3d(5.0, 5.0, 0.5);  // 7 m away: nothing is reachable
-  far.X_WA = X_WA;
   const std::filesystem::path out = dir_ / "commands.json";
   try {
-    EmitCommands(session_, out, far);
+    EmitCommands(session_, out);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     // Without the hand-pose adjustment the grasp mapping may already fail; either way: refused.
-    EXPECT_THAT(e.what(), HasSubstr("not emitted: robot plan infeasible: "));
+    EXPECT_THAT(e.what(), HasSubstr("not emitted: the robot plan (puma560 + utah_mit_hand) is infeasible: "));
+  }
+  // A hand the session was not analysed with: its plan was never reviewed, so never emitted.
+  try {
+    EmitCommands(session_, out, "salisbury_hand");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the robot hand 'salisbury_hand' is not one of the session's robots (utah_mit_hand)"));
+    EXPECT_THAT(e.what(), HasSubstr("--robot salisbury_hand"));
   }
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "commands.csv"));
-  // Without a hand the task-level commands are written as before ("robot": null).
+  // The robots are part of what was accepted: without them the acceptance is void until renewed;
+  // then the task-level commands are written as before ("robot": null).
+  const ChangeReport removed = RefreshSession(session_, std::vector<RobotTarget>{});
+  EXPECT_THAT(removed.changes, ::testing::Contains("robot utah_mit_hand: removed"));
+  EXPECT_THROW(EmitCommands(session_, out), InputError);
+  DecideSession(session_, AcceptanceState::kAccepted, 0, "ana", "");
   EmitCommands(session_, out);
   EXPECT_THAT(testing::ReadFile(out), HasSubstr("\"robot\": null"));
 }
 
-TEST_F(TranslationTest, EmitWithAHandIsGatedByAcceptance) {
-  Analyze(false);
+TEST_F(TranslationTest, EmitWithARobotIsGatedByAcceptance) {
+  RobotTarget utah;
+  utah.hand = "utah_mit_hand";
+  Analyze(false, {utah});
   try {
-    EmitCommands(session_, dir_ / "commands.json", RobotSystemOptions{});
+    EmitCommands(session_, dir_ / "commands.json");
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("not emitted"));
+    EXPECT_THAT(e.what(), HasSubstr("not emitted: the task is not accepted"));
     EXPECT_THAT(e.what(), ::testing::Not(HasSubstr("robot plan")));  // the acceptance gate comes first
   }
 }

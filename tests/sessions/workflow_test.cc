@@ -70,6 +70,51 @@ TEST(WorkflowAdjustmentTest, AnalyzeWithTheAdjustment) {
   }
 }
 
+TEST_F(WorkflowTest, RobotFilesFollowTheSessionPathRuleAndTheirBytesAreInputs) {
+  // Outside the session's folder and the assets: refused, the session byte-identical.
+  const std::string before = Bytes(session_);
+  for (const std::string& hand : {std::string("../outside.robot.json"), std::string("/etc/hand.robot.json")}) {
+    RobotTarget t;
+    t.hand = hand;
+    try {
+      RefreshSession(session_, std::vector<RobotTarget>{t});
+      FAIL() << "expected InputError for " << hand;
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("robots[0].hand '" + hand + "': outside the session folder and the assets folder"));
+    }
+    EXPECT_EQ(Bytes(session_), before);
+  }
+  // A robot file of the session's own folder: its bytes are part of the results digest, so an edit
+  // of it makes the results stale (and an acceptance void) until the session is refreshed.
+  std::filesystem::create_directories(dir_ / "robots");
+  for (const char* f : {"parallel_jaw_gripper.robot.json", "parallel_jaw_gripper.urdf"}) {
+    std::filesystem::copy_file(testing::AssetDir() / "robots" / f, dir_ / "robots" / f);
+  }
+  RobotTarget own;
+  own.hand = "robots/parallel_jaw_gripper.robot.json";
+  own.arm_base = Eigen::Vector3d(5, 5, 0.5);  // out of reach: the plan fails fast, its reason kept
+  const ChangeReport added = RefreshSession(session_, std::vector<RobotTarget>{own});
+  ASSERT_EQ(added.robots.size(), 1u);
+  EXPECT_EQ(added.robots[0].second.remapped, (std::vector<int>{1, 2, 3}));
+  EXPECT_THAT(added.changes, ::testing::Contains(HasSubstr("robot parallel_jaw_gripper: added (plan infeasible (")));
+  DecideSession(session_, AcceptanceState::kAccepted, 0, "ana", "");
+  StoredSession stored = LoadSession(session_);
+  EXPECT_EQ(CalcSessionDigest(stored, LoadSessionInputs(stored)), stored.session.results.digest);
+  testing::WriteFile(dir_ / "robots/parallel_jaw_gripper.urdf", Bytes(dir_ / "robots/parallel_jaw_gripper.urdf") + "\n");
+  EXPECT_NE(CalcSessionDigest(stored, LoadSessionInputs(stored)), stored.session.results.digest);
+  try {
+    EmitCommands(session_, dir_ / "c.json");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the results are stale: the overrides, the parameters, the robots or pbd changed"));
+  }
+  // Refreshed, the mappings are made again (the robot changed) and the acceptance is void.
+  const ChangeReport again = RefreshSession(session_);
+  EXPECT_EQ(again.robots[0].second.remapped, (std::vector<int>{1, 2, 3}));
+  stored = LoadSession(session_);
+  EXPECT_NE(stored.session.acceptance.digest, stored.session.results.digest);
+}
+
 TEST_F(WorkflowTest, AnalyzeWritesAFreshSessionWithEverySubtaskRecognised) {
   const StoredSession s = LoadSession(session_);
   EXPECT_EQ(s.session.revision, 1);
@@ -171,10 +216,10 @@ TEST_F(WorkflowTest, EmitRefusedWhenStale) {
   // An override hand-edited into the file (no re-run) makes the results stale too.
   MakeRecording(dir_, 4);
   std::string text = Bytes(session_);
-  const std::string from = "\"subtasks\": []\n  },\n  \"acceptance\"";
+  const std::string from = "\"subtasks\": []\n  },\n  \"robots\"";
   ASSERT_NE(text.find(from), std::string::npos);
   text.replace(text.find(from), from.size(),
-               "\"subtasks\": [{\"subtask\": 1, \"grasp_label\": \"tripod\"}]\n  },\n  \"acceptance\"");
+               "\"subtasks\": [{\"subtask\": 1, \"grasp_label\": \"tripod\"}]\n  },\n  \"robots\"");
   testing::WriteFile(session_, text);
   try {
     EmitCommands(session_, dir_ / "c.json");
