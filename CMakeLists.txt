@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(pbd_workbench VERSION 0.1.0 LANGUAGES C CXX)
 
 # PBD Workbench: robot instruction by human demonstration (Kang, CMU thesis).
-# One library per layer; dependencies point one way: core <- {io, render} <- sessions <- app.
+# One library per layer; dependencies point one way: core <- {io, render, vision} <- sessions <- app.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -56,6 +56,7 @@ endfunction()
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(render)
+add_subdirectory(vision)
 add_subdirectory(sessions)
 add_subdirectory(app)
 

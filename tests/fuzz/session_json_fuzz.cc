@@ -19,7 +19,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string once = pbd::WriteSessionJson(s);
     try {
       const pbd::Session again = pbd::ParseSessionJson(once, "again.session.json");
-      if (again.revision != s.revision || again.results.subtasks.size() != s.results.subtasks.size()) __builtin_trap();
+      if (again.revision != s.revision || again.results.subtasks.size() != s.results.subtasks.size() ||
+          again.results.robots.size() != s.results.robots.size()) {
+        __builtin_trap();
+      }
     } catch (const pbd::InputError&) {
       __builtin_trap();  // the writer produced something its reader refuses
     }
