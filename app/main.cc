@@ -12,6 +12,7 @@
 #include <string>
 
 #include "app/translator_commands.h"
+#include "app/vision_commands.h"
 #include "app/workflow_commands.h"
 #include "core/error.h"
 #include "io/file_util.h"
@@ -180,6 +181,7 @@ int Run(int argc, char** argv) {
 
   const auto workflow = pbd::app::AddWorkflowCommands(&app);
   const auto translator = pbd::app::AddTranslatorCommands(&app);
+  const auto vision = pbd::app::AddVisionCommands(&app);
 
   try {
     app.parse(argc, argv);
@@ -189,6 +191,7 @@ int Run(int argc, char** argv) {
 
   if (const int code = pbd::app::RunWorkflowCommand(*workflow); code >= 0) return code;
   if (const int code = pbd::app::RunTranslatorCommand(*translator); code >= 0) return code;
+  if (const int code = pbd::app::RunVisionCommand(*vision); code >= 0) return code;
   if (info_cmd->parsed()) {
     const pbd::RecordingLoadOptions options = info.load.ToLoadOptions();
     const pbd::RecordingInfo result = pbd::CalcRecordingInfo(info.recording, options);

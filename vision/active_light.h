@@ -15,7 +15,7 @@
 
 #include "core/camera_rig.h"
 #include "core/ray_casting.h"
-#include "vision/gray_image.h"
+#include "core/gray_image.h"
 
 namespace pbd {
 

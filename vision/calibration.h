@@ -21,7 +21,7 @@
 #include <Eigen/Geometry>
 
 #include "core/camera_rig.h"
-#include "vision/gray_image.h"
+#include "core/gray_image.h"
 
 namespace pbd {
 

@@ -26,7 +26,7 @@
 
 #include "core/camera_rig.h"
 #include "core/range_image.h"
-#include "vision/gray_image.h"
+#include "core/gray_image.h"
 
 namespace pbd {
 

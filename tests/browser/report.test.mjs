@@ -44,7 +44,7 @@ fs.mkdirSync(scratch, { recursive: true });
 // --- JSON Schemas --------------------------------------------------------------------------
 const ajv = new Ajv2020({ allErrors: true, strict: true });
 const schemas = {};
-for (const name of ['recording', 'session', 'overrides', 'commands', 'robot-plan', 'robot']) {
+for (const name of ['recording', 'session', 'overrides', 'commands', 'robot-plan', 'robot', 'rig']) {
   schemas[name] = ajv.compile(JSON.parse(fs.readFileSync(path.join(root, 'docs', 'schemas', `${name}.schema.json`), 'utf8')));
 }
 function validate(kind, file) {
@@ -168,6 +168,8 @@ const robotFiles = [];
 })(path.join(root, 'assets', 'robots'));
 check(robotFiles.length >= 11, `${robotFiles.length} robot files`);
 for (const f of robotFiles) validate('robot', f);
+// A rig file as `pbd calibrate` writes it (the rig fuzzer's seed, made by tests/app/stereo_cli_test.cc).
+validate('rig', path.join(root, 'tests', 'fuzz', 'corpus', 'rig_json_fuzz', 'rig.json'));
 
 // A feasible plan end to end: the bundled pick-and-place onto the PUMA 560 with the Utah/MIT hand,
 // the mapping and the plan kept in the session (its schema covers them), the accepted plan emitted.

@@ -1,7 +1,7 @@
 #pragma once
-// A single-channel float image, the currency of the vision layer (camera calibration and stereo
-// depth, Kang §3.2 and Appendix C). OpenCV does the image work inside vision/*.cc; no OpenCV type
-// appears in a header of the layer (docs/building.md).
+// A single-channel float image, the currency of camera calibration and stereo depth (Kang §3.2,
+// Appendix C): read and written by io/gray_image_io.h, worked on by vision/ (where OpenCV does the
+// image work inside the .cc files; no OpenCV type appears in a header).
 
 #include <cstddef>
 #include <vector>
