@@ -10,6 +10,7 @@
 #include "core/surface_sampling.h"
 #include "core/task_synthesizer.h"
 #include "core/units.h"
+#include "tests/peg_insertion_scene.h"
 
 namespace pbd {
 namespace {
@@ -80,55 +81,29 @@ TEST(ObjectTrackingTest, BadInputThrows) {
 // images: within 5 mm of the truth at every frame and never interpenetrating the receptacle.
 TEST(ObjectTrackingTest, PegInsertionStaysWithin5mmAndNeverInterpenetrates) {
   for (const std::uint32_t seed : {11u, 12u, 13u, 14u}) {
-    TaskSynthesisParams p;
-    SubtaskSpec s;
-    s.kind = ManipulationKind::kInsert;
-    s.manipulation_s = 2.4;
-    p.subtasks = {s};
-    p.position_noise = 0.002;
-    p.orientation_noise = 0.01;
-    p.drift_rate = 0.004;
-    p.seed = seed;
-    const SynthesizedTask task = MakeTaskDemonstration(p);
-    const SubtaskTruth& st = task.truth.subtasks[0];
-    ASSERT_EQ(st.object_id, "peg_1");
-    const TriangleMesh peg = MakePeg(), rec = MakeReceptacle(), table = MakeBox(1.5, 1.5, 0.02);
-    const Eigen::Isometry3d X_WR = *task.demo.objects[1].X_WO_before;
-    const std::vector<StationaryObject> stationary{{"table", table, Pose(0.4, 0, -0.02)}, {"receptacle_1", rec, X_WR}};
-    const MotionProfiles prof = CalcMotionProfiles(task.demo, HandModel::Make(task.demo.hand));
-    const Eigen::Isometry3d X_WO_grasp = task.demo.frames[static_cast<size_t>(st.grasp_frame)].objects[0].X_WO;
-    const ManipulationMotion m = CalcManipulationMotion(CollectHandPoses(task.demo), prof, 1, st.grasp_frame,
-                                                        st.ungrasp_frame, "peg_1", X_WO_grasp);
-    RayCastScene scene;
-    scene.AddObject(table, stationary[0].X_WO, "table");
-    scene.AddObject(rec, X_WR, "receptacle");
-    const int peg_id = scene.AddObject(peg, X_WO_grasp, "peg");
-    const RangeCamera cam = Camera(X_WR.translation());
+    testing::PegInsertionScene s = testing::MakePegInsertionScene(seed);
+    ASSERT_EQ(s.subtask.object_id, "peg_1");
+    const RangeCamera cam = Camera(s.stationary[1].X_WO.translation());
     std::vector<RangeImage> images;
-    std::vector<Eigen::Isometry3d> truth;
-    for (int f = st.grasp_frame; f <= st.ungrasp_frame; ++f) {
-      truth.push_back(task.demo.frames[static_cast<size_t>(f)].objects[0].X_WO);
-      scene.SetPose(peg_id, truth.back());
-      images.push_back(SimulateRangeImage(scene, cam, MakeMultibaselineStereoModel(static_cast<std::uint32_t>(f))));
+    for (std::size_t j = 0; j < s.truth.size(); ++j) {
+      const int f = s.subtask.grasp_frame + static_cast<int>(j);
+      s.scene.SetPose(s.peg_id, s.truth[j]);
+      images.push_back(SimulateRangeImage(s.scene, cam, MakeMultibaselineStereoModel(static_cast<std::uint32_t>(f))));
     }
-    const TrackingResult r = TrackObject(peg, m.X_WO, st.grasp_frame, images, stationary);
-    ASSERT_EQ(r.frames.size(), truth.size());
+    const TrackingResult r = TrackObject(s.peg, s.motion.X_WO, s.subtask.grasp_frame, images, s.stationary);
+    ASSERT_EQ(r.frames.size(), s.truth.size());
     double worst = 0, worst_tracker = 0, worst_pen = 0;
-    const std::vector<Eigen::Vector3d> pts = SurfacePoints(peg);
-    for (size_t j = 0; j < truth.size(); ++j) {
-      // Peg points' displacement (rotation about the symmetric axis does not matter): the tip and top centre.
-      const auto err = [&](const Eigen::Isometry3d& X) {
-        return std::max((X * Eigen::Vector3d(0, 0, 0) - truth[j] * Eigen::Vector3d(0, 0, 0)).norm(),
-                        (X * Eigen::Vector3d(0, 0, 0.09) - truth[j] * Eigen::Vector3d(0, 0, 0.09)).norm());
-      };
-      worst = std::max(worst, err(r.frames[j].X_WO));
-      worst_tracker = std::max(worst_tracker, err(m.X_WO[j]));
-      worst_pen = std::max(worst_pen, CalcPenetrationDepth(pts, r.frames[j].X_WO, {stationary[1]}));
-      EXPECT_LT(err(r.frames[j].X_WO), 0.005) << "seed " << seed << " frame " << r.frames[j].frame;
+    const std::vector<Eigen::Vector3d> pts = SurfacePoints(s.peg);
+    for (size_t j = 0; j < s.truth.size(); ++j) {
+      const double e = testing::PegError(r.frames[j].X_WO, s.truth[j]);
+      worst = std::max(worst, e);
+      worst_tracker = std::max(worst_tracker, testing::PegError(s.motion.X_WO[j], s.truth[j]));
+      worst_pen = std::max(worst_pen, CalcPenetrationDepth(pts, r.frames[j].X_WO, {s.stationary[1]}));
+      EXPECT_LT(e, 0.005) << "seed " << seed << " frame " << r.frames[j].frame;
       EXPECT_TRUE(r.frames[j].refined) << "seed " << seed << " frame " << r.frames[j].frame;
     }
     std::printf("[ report   ] peg tracking, seed %u: %zu frames, worst error %.2f mm (tracker alone %.2f mm), deepest penetration %.3f mm\n",
-                seed, truth.size(), 1e3 * worst, 1e3 * worst_tracker, 1e3 * worst_pen);
+                seed, s.truth.size(), 1e3 * worst, 1e3 * worst_tracker, 1e3 * worst_pen);
     EXPECT_LT(worst_pen, 0.0005);
   }
 }
