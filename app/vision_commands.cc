@@ -71,7 +71,7 @@ std::shared_ptr<VisionCommands> AddVisionCommands(CLI::App* app) {
   c->stereo->add_option("rig", c->rig, "Rig file (pbd calibrate)")->required();
   c->stereo->add_option("images", c->stereo_images, "One image per camera: in the rig's order, or named <camera>[_...].<ext>")
       ->required();
-  c->stereo->add_option("-o,--out", c->stereo_out, "Range image sidecar to write (range.json, with range.png beside it)")->required();
+  c->stereo->add_option("-o,--out", c->stereo_out, "Range image to write: range.json (its sidecar, with range.png beside it) or range.png")->required();
   c->stereo->add_option("--near", c->params.z_min, "Nearest depth (m)")->capture_default_str();
   c->stereo->add_option("--far", c->params.z_max, "Farthest depth (m)")->capture_default_str();
   c->stereo->add_option("--planes", c->params.planes, "Depth hypotheses, evenly spaced in 1/z")->capture_default_str();

@@ -117,7 +117,10 @@ StereoDepthStats RecoverDepthFromImages(const std::filesystem::path& rig_path, c
   for (const std::filesystem::path& p : ordered) gray.push_back(LoadGrayImage(p));
   StereoDepthStats stats;
   const RangeImage depth = RecoverStereoDepth(rig, gray, params, &stats);
-  SaveRangeImage(depth, out);
+  // `-o range.png` names the depth file: its sidecar is range.json beside it.
+  std::filesystem::path sidecar = out;
+  if (sidecar.extension() == ".png") sidecar.replace_extension(".json");
+  SaveRangeImage(depth, sidecar);
   return stats;
 }
 

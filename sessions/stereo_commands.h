@@ -23,7 +23,8 @@ RigFile CalibrateFromImages(const std::vector<std::filesystem::path>& images, co
 
 /// The range image of the rig's reference camera from `images`, one per camera of the rig file in
 /// its order (or named `<camera>.<ext>` / `<camera>_<anything>.<ext>` in any order), written as
-/// `out` (a .json sidecar with its 16-bit PNG of millimetres). Throws InputError for a bad rig file,
+/// `out`: a .json sidecar with its 16-bit PNG of millimetres beside it, or that PNG (the sidecar then
+/// beside it, .json). Throws InputError for a bad rig file,
 /// images that do not match the rig, and RecoverStereoDepth's errors.
 StereoDepthStats RecoverDepthFromImages(const std::filesystem::path& rig, const std::vector<std::filesystem::path>& images,
                                         const StereoDepthParams& params, const std::filesystem::path& out);

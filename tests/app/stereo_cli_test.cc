@@ -87,12 +87,13 @@ TEST(StereoCliTest, CalibratesAndRecoversDepthFromImageFiles) {
     SaveGrayImage(frame[c], f);
     frame_files += " '" + f.string() + "'";
   }
-  ASSERT_EQ(RunCommand("stereo '" + (dir / "rig.json").string() + "'" + frame_files + " --planes 128 -o '" + (dir / "range.json").string() + "'",
+  ASSERT_EQ(RunCommand("stereo '" + (dir / "rig.json").string() + "'" + frame_files + " --planes 128 -o '" + (dir / "range.png").string() + "'",
                 dir, &out),
             0)
       << out;
   EXPECT_THAT(out, HasSubstr("depth at "));
-  const RangeImage range = LoadRangeImage(dir / "range.json");
+  ASSERT_TRUE(std::filesystem::exists(dir / "range.json"));  // -o range.png: the sidecar beside it
+  const RangeImage range = LoadRangeImage(dir / "range.png");
   const std::vector<Eigen::Vector3d> points = CalcWorldPoints(range);  // in the reference camera's frame
   ASSERT_GT(points.size(), 200000u);
   const Eigen::Isometry3d X_OC0 = X_WO.inverse() * truth.cameras[0].X_WC;
