@@ -1,7 +1,6 @@
 #include "vision/calibration.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 
@@ -261,7 +260,7 @@ RigCalibration CalibrateRig(const std::vector<std::vector<GrayImage>>& views, co
                        std::to_string(which.size()) + " of " + std::to_string(V) + " views, need ≥ 3");
     }
     const GrayImage& first = views[0][static_cast<std::size_t>(c)];
-    cv::Mat camera_matrix, distortion, rvecs_unused;
+    cv::Mat camera_matrix, distortion;
     std::vector<cv::Mat> rvecs, tvecs;
     const int flags = cv::CALIB_ZERO_TANGENT_DIST | cv::CALIB_FIX_K1 | cv::CALIB_FIX_K2 | cv::CALIB_FIX_K3;
     cv::calibrateCamera(obj, img, cv::Size(first.width, first.height), camera_matrix, distortion, rvecs, tvecs, flags);

@@ -126,7 +126,6 @@ RangeImage RecoverStereoDepth(const CameraRig& rig, const std::vector<GrayImage>
   std::vector<cv::Mat> seen(rig.cameras.size());
   cv::Mat pairs(h, w, CV_32F, cv::Scalar(0));
   {
-    const cv::Mat ones(h, w, CV_32F, cv::Scalar(1));
     cv::Mat coverage, outside;
     for (std::size_t j = 1; j < rig.cameras.size(); ++j) {
       const cv::Mat ones_j(rig.cameras[j].height, rig.cameras[j].width, CV_32F, cv::Scalar(1));
@@ -221,7 +220,9 @@ RangeImage RecoverStereoDepth(const CameraRig& rig, const std::vector<GrayImage>
       ++s.out_of_view;
       continue;
     }
-    if (!(energy.ptr<float>(0)[q] >= min_rms) || min_rms <= 0) {
+    // min_texture 0 turns the test off; otherwise an image without texture anywhere (a zero 95th
+    // percentile) has no pixel that passes.
+    if (p.min_texture > 0 && (min_rms <= 0 || !(energy.ptr<float>(0)[q] >= min_rms))) {
       ++s.untextured;
       continue;
     }

@@ -46,7 +46,7 @@ struct StereoDepthParams {
   /// Texture: a pixel whose reference image has a 5 × 5 standard deviation below this fraction of
   /// the image's 95th percentile of it cannot be matched (background, the projector's shadows) — and a
   /// dark pixel beside a lit surface would otherwise take the surface's depth through the window
-  /// ("fattening", the outliers at object borders of §8.1).
+  /// ("fattening", the outliers at object borders of §8.1). 0 turns the test off.
   double min_texture = 0.15;
 };
 
