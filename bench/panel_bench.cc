@@ -4,7 +4,9 @@
 // screen. "CPU" is the whole process (llvmpipe rasterises on its own threads).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <filesystem>
+#include <string>
 
 #include "render/panels.h"
 #include "sessions/review_panels.h"
@@ -55,6 +57,21 @@ void BM_ReviewScreen1440x900(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(Panels().RenderReviewScreen(d, {1440, 900, 1}));
 }
 BENCHMARK(BM_ReviewScreen1440x900)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime()->UseRealTime();
+
+// A legend of seven entries and five tags over a 640 × 480 view (what the report does per view).
+void BM_AnnotateView640x480(benchmark::State& state) {
+  render::Image view = render::Image::Make(640, 480, 200, 205, 215);
+  render::ViewAnnotationData d;
+  d.legend.title = "Contact web \xC2\xB7 frame 10 \xC2\xB7 {(1)(2)(34)}";
+  for (int k = 0; k < 7; ++k) d.legend.entries.push_back({"entry " + std::to_string(k), render::PanelSeriesColor(k), render::LegendMarker::kDot});
+  d.legend.corner = render::LegendCorner::kAuto;
+  d.camera.p_WE = Eigen::Vector3d(0.6, -0.7, 0.5);
+  for (int k = 0; k < 5; ++k) d.labels.push_back({Eigen::Vector3d(0.02 * k, 0, 0.05), "frame " + std::to_string(10 * k), {0.1f, 0.2f, 0.5f, 1}});
+  for (int k = 0; k < 8000; ++k) d.keep_clear.emplace_back(0.1 * std::sin(k), 0.1 * std::cos(k), 0.001 * (k % 100));
+  Panels().AnnotateView(view, d);
+  for (auto _ : state) benchmark::DoNotOptimize(Panels().AnnotateView(view, d));
+}
+BENCHMARK(BM_AnnotateView640x480)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime()->UseRealTime();
 
 }  // namespace
 }  // namespace pbd

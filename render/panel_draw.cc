@@ -866,4 +866,139 @@ void DrawReviewScreen(const Canvas& c, float w, float h, const ReviewScreenData&
   if (has_diagram) DrawStateDiagramContent(c, DrawCard(c, diag_r, d.diagram.title, pane_title), d.diagram);
 }
 
+
+// ---- (h) view annotations ------------------------------------------------------------------
+namespace {
+
+struct Box {
+  float x0, y0, x1, y1;
+  bool Overlaps(const Box& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+};
+
+// The legend marker for one entry, centred vertically on cy in the column starting at x.
+void DrawLegendMarker(const Canvas& c, const LegendEntry& e, float x, float cy, float col_w) {
+  const float s = c.s;
+  ImDrawList* dl = c.dl;
+  const float cx = x + 0.5f * col_w;
+  switch (e.marker) {
+    case LegendMarker::kDot:
+      dl->AddCircleFilled(ImVec2(cx, cy), 4.5f * s, Col(e.color), 20);
+      dl->AddCircle(ImVec2(cx, cy), 4.5f * s, Dark(e.color, 0.6f), 20, 1.0f * s);
+      break;
+    case LegendMarker::kLargeDot:
+      dl->AddCircleFilled(ImVec2(cx, cy), 6.5f * s, Col(e.color), 24);
+      dl->AddCircle(ImVec2(cx, cy), 6.5f * s, Dark(e.color, 0.6f), 24, 1.0f * s);
+      break;
+    case LegendMarker::kLine:
+      dl->AddLine(ImVec2(x + 1 * s, cy), ImVec2(x + col_w - 1 * s, cy), Col(e.color), 3.0f * s);
+      break;
+    case LegendMarker::kSwatch:
+      dl->AddRectFilled(ImVec2(cx - 6 * s, cy - 6 * s), ImVec2(cx + 6 * s, cy + 6 * s), Col(e.color), 2.5f * s);
+      dl->AddRect(ImVec2(cx - 6 * s, cy - 6 * s), ImVec2(cx + 6 * s, cy + 6 * s), Dark(e.color, 0.7f), 2.5f * s, 0, 1.0f * s);
+      break;
+    case LegendMarker::kGradient: {
+      const ImVec2 a(x, cy - 5 * s), b(x + col_w, cy + 5 * s);
+      dl->AddRectFilledMultiColor(a, b, Col(e.color), Col(e.color_end), Col(e.color_end), Col(e.color));
+      dl->AddRect(a, b, Dark(e.color_end, 0.7f), 0, 0, 1.0f * s);
+      break;
+    }
+  }
+}
+
+void DrawLegend(const Canvas& c, float w, float h, const ViewLegend& legend, const std::vector<Box>& tags,
+                const std::vector<std::pair<float, float>>& keep_clear) {
+  if (legend.title.empty() && legend.entries.empty()) return;
+  const float s = c.s;
+  ImDrawList* dl = c.dl;
+  // Small views (tiles of 320 × 240) get the small font throughout.
+  const bool compact = h / s < 300.0f;
+  ImFont* f = compact ? c.fonts->small : c.fonts->body;
+  ImFont* fb = c.fonts->bold;
+  const float size = f->FontSize, bold_size = compact ? kSmallSize * s : fb->FontSize;
+  const float pad = (compact ? 6.0f : 8.0f) * s, margin = (compact ? 6.0f : 10.0f) * s;
+  const float line_h = size + (compact ? 4.0f : 6.0f) * s;
+  const bool has_gradient = std::any_of(legend.entries.begin(), legend.entries.end(),
+                                        [](const LegendEntry& e) { return e.marker == LegendMarker::kGradient; });
+  const float col_w = (has_gradient ? 30.0f : 16.0f) * s, gap = 7.0f * s;
+  const float max_text = std::max(10.0f * s, w - 2 * margin - 2 * pad - col_w - gap);
+  float text_w = legend.title.empty() ? 0.0f : std::min(TextW(fb, bold_size, legend.title), max_text + col_w + gap);
+  for (const LegendEntry& e : legend.entries) text_w = std::max(text_w, col_w + gap + std::min(TextW(f, size, e.text), max_text));
+  const float title_h = legend.title.empty() ? 0.0f : bold_size + (legend.entries.empty() ? 0.0f : 5.0f * s);
+  const float card_w = std::ceil(text_w + 2 * pad + 1.0f);
+  const float card_h = std::round(title_h + line_h * static_cast<float>(legend.entries.size()) + 2 * pad -
+                                  (legend.entries.empty() ? 0.0f : line_h - size));
+  auto card_at = [&](LegendCorner corner) {
+    const bool right = corner == LegendCorner::kTopRight || corner == LegendCorner::kBottomRight;
+    const bool bottom = corner == LegendCorner::kBottomLeft || corner == LegendCorner::kBottomRight;
+    const float x = std::round(right ? w - margin - card_w : margin), y = std::round(bottom ? h - margin - card_h : margin);
+    return Box{x, y, x + card_w, y + card_h};
+  };
+  LegendCorner corner = legend.corner;
+  if (corner == LegendCorner::kAuto) {
+    long best = -1;
+    for (LegendCorner k : {LegendCorner::kTopLeft, LegendCorner::kTopRight, LegendCorner::kBottomLeft, LegendCorner::kBottomRight}) {
+      const Box b = card_at(k);
+      long covered = 0;
+      for (const auto& [x, y] : keep_clear) covered += x >= b.x0 && x < b.x1 && y >= b.y0 && y < b.y1;
+      for (const Box& t : tags) covered += t.Overlaps(b) ? 1000 : 0;  // never over a tag while a corner is free of them
+      if (best < 0 || covered < best) best = covered, corner = k;
+    }
+  }
+  const Box card = card_at(corner);
+  const float x0 = card.x0, y0 = card.y0;
+  const float round = 5 * s;
+  dl->AddRect(ImVec2(x0 + 0.5f * s, y0 + 1.5f * s), ImVec2(x0 + card_w + 0.5f * s, y0 + card_h + 1.5f * s), Hex(0x0F172A, 0.10f),
+              round, 0, 2.0f * s);
+  dl->AddRectFilled(ImVec2(x0, y0), ImVec2(x0 + card_w, y0 + card_h), Hex(kCard, 0.88f), round);
+  dl->AddRect(ImVec2(x0, y0), ImVec2(x0 + card_w, y0 + card_h), Hex(kBorder), round, 0, 1.0f * s);
+  float y = y0 + pad;
+  if (!legend.title.empty()) {
+    Text(c, fb, ImVec2(x0 + pad, y), Hex(kInk), Ellipsize(fb, bold_size, legend.title, card_w - 2 * pad + 0.5f), bold_size);
+    y += title_h;
+  }
+  for (const LegendEntry& e : legend.entries) {
+    DrawLegendMarker(c, e, x0 + pad, y + 0.5f * size + 0.5f * s, col_w);
+    Text(c, f, ImVec2(x0 + pad + col_w + gap, y), Hex(kInk), Ellipsize(f, size, e.text, max_text), size);
+    y += line_h;
+  }
+}
+
+std::vector<Box> DrawLabels(const Canvas& c, float w, float h, const std::vector<PlacedLabel>& labels) {
+  const float s = c.s;
+  ImDrawList* dl = c.dl;
+  ImFont* f = c.fonts->small;
+  const float size = f->FontSize, px = 5 * s, py = 2 * s, off = 9 * s;
+  std::vector<Box> placed;
+  for (const PlacedLabel& l : labels) {
+    const std::string text = Ellipsize(f, size, l.text, std::max(10.0f * s, 0.5f * w));
+    const float bw = std::ceil(TextW(f, size, text) + 2 * px), bh = std::round(size + 2 * py);
+    const bool left = l.x + off + bw > w - 2 * s;  // no room on the right: put the tag on the left
+    Box b{std::round(left ? l.x - off - bw : l.x + off), std::round(l.y - off - bh), 0, 0};
+    b.x0 = std::clamp(b.x0, 2 * s, std::max(2 * s, w - bw - 2 * s));
+    b.y0 = std::clamp(b.y0, 2 * s, std::max(2 * s, h - bh - 2 * s));
+    b.x1 = b.x0 + bw, b.y1 = b.y0 + bh;
+    for (int tries = 0; tries < 12; ++tries) {
+      if (std::none_of(placed.begin(), placed.end(), [&](const Box& o) { return o.Overlaps(b); })) break;
+      b.y0 += bh + 2 * s, b.y1 += bh + 2 * s;
+    }
+    placed.push_back(b);
+    const ImVec2 corner(left ? b.x1 : b.x0, b.y1);
+    dl->AddLine(ImVec2(l.x, l.y), corner, Col(l.color, 0.85f), 1.2f * s);
+    dl->AddCircleFilled(ImVec2(l.x, l.y), 2.2f * s, Col(l.color), 12);
+    dl->AddRectFilled(ImVec2(b.x0, b.y0), ImVec2(b.x1, b.y1), Hex(kCard, 0.9f), 3 * s);
+    dl->AddRect(ImVec2(b.x0, b.y0), ImVec2(b.x1, b.y1), Col(l.color, 0.9f), 3 * s, 0, 1.0f * s);
+    Text(c, f, ImVec2(b.x0 + px, b.y0 + py), Col(l.color), text, size);
+  }
+  return placed;
+}
+
+}  // namespace
+
+void DrawViewAnnotations(const Canvas& c, float w, float h, const ViewLegend& legend, const std::vector<PlacedLabel>& labels,
+                         const std::vector<std::pair<float, float>>& keep_clear) {
+  if (c.view_texture != nullptr) c.dl->AddImage(c.view_texture, ImVec2(0, 0), ImVec2(w, h));
+  const std::vector<Box> tags = DrawLabels(c, w, h, labels);
+  DrawLegend(c, w, h, legend, tags, keep_clear);
+}
+
 }  // namespace pbd::render::panel_internal

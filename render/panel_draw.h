@@ -5,6 +5,8 @@
 #include <imgui.h>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "render/panels.h"
 
@@ -44,5 +46,16 @@ void DrawTextPanel(const Canvas& c, float w, float h, const TextPanelData& data)
 void DrawTreePanel(const Canvas& c, float w, float h, const TreePanelData& data);
 void DrawSpectrogramPanel(const Canvas& c, float w, float h, const SpectrogramPanelData& data);
 void DrawReviewScreen(const Canvas& c, float w, float h, const ReviewScreenData& data);
+
+/// A scene label already projected to output pixels (panels.cc does the projection).
+struct PlacedLabel {
+  float x = 0, y = 0;
+  std::string text;
+  Rgba color{0, 0, 0, 1};
+};
+/// The view (c.view_texture) filling w × h exactly, the labels' tags and the legend over it.
+/// `keep_clear`: projected points (x, y pairs) for LegendCorner::kAuto.
+void DrawViewAnnotations(const Canvas& c, float w, float h, const ViewLegend& legend,
+                         const std::vector<PlacedLabel>& labels, const std::vector<std::pair<float, float>>& keep_clear);
 
 }  // namespace pbd::render::panel_internal

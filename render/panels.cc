@@ -529,4 +529,48 @@ Image PanelRenderer::RenderReviewScreen(const ReviewScreenData& data, const Pane
   }, &data.view);
 }
 
+
+Image PanelRenderer::AnnotateView(const Image& view, const ViewAnnotationData& data, double scale) {
+  if (view.empty() || view.rgb.size() != 3 * static_cast<std::size_t>(view.width) * view.height)
+    Bad("view annotations: view: expected an RGB image with pixels, got " + std::to_string(view.width) + "x" +
+        std::to_string(view.height) + " with " + std::to_string(view.rgb.size()) + " bytes");
+  if (view.width > kMaxImageSide || view.height > kMaxImageSide ||
+      static_cast<long long>(view.width) * view.height > kMaxImagePixels)
+    Bad("view annotations: view: expected at most " + std::to_string(kMaxImageSide) + " pixels per side and " +
+        std::to_string(kMaxImagePixels) + " pixels, got " + std::to_string(view.width) + "x" + std::to_string(view.height));
+  if (!(std::isfinite(scale) && scale >= 0.5 && scale <= 4))
+    Bad("view annotations: scale: expected 0.5..4, got " + FormatNumber(scale));
+  for (std::size_t i = 0; i < data.legend.entries.size(); ++i) {
+    const std::string where = "view annotations: legend entry '" + data.legend.entries[i].text + "'";
+    CheckColor(data.legend.entries[i].color, where);
+    CheckColor(data.legend.entries[i].color_end, where);
+  }
+  std::vector<panel_internal::PlacedLabel> placed;
+  if (!data.labels.empty()) ValidateCamera(data.camera);
+  for (std::size_t i = 0; i < data.labels.size(); ++i) {
+    const SceneLabel& l = data.labels[i];
+    const std::string where = "view annotations: label '" + l.text + "' (labels[" + std::to_string(i) + "])";
+    if (!l.p_W.allFinite()) Bad(where + ": expected a finite point");
+    CheckColor(l.color, where);
+    Eigen::Vector2d px;
+    if (!ProjectToPixel(data.camera, view.width, view.height, l.p_W, &px)) continue;
+    if (px.x() < 0 || px.y() < 0 || px.x() > view.width || px.y() > view.height) continue;
+    placed.push_back({static_cast<float>(px.x()), static_cast<float>(px.y()), l.text, l.color});
+  }
+  std::vector<std::pair<float, float>> keep_clear;
+  if (data.legend.corner == LegendCorner::kAuto && !data.keep_clear.empty()) {
+    ValidateCamera(data.camera);
+    keep_clear.reserve(data.keep_clear.size());
+    for (const Eigen::Vector3d& p : data.keep_clear) {
+      Eigen::Vector2d q;
+      if (p.allFinite() && ProjectToPixel(data.camera, view.width, view.height, p, &q))
+        keep_clear.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()));
+    }
+  }
+  const PixelSize px{view.width, view.height, static_cast<float>(scale)};
+  return impl_->Render(px, [&](const panel_internal::Canvas& c) {
+    panel_internal::DrawViewAnnotations(c, static_cast<float>(px.w), static_cast<float>(px.h), data.legend, placed, keep_clear);
+  }, &view);
+}
+
 }  // namespace pbd::render

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "render/camera.h"
 #include "render/image.h"
 #include "render/renderer.h"
 #include "render/scene.h"
@@ -183,6 +184,43 @@ struct ReviewScreenData {
   std::string status;            // the status bar line
 };
 
+// ---------------------------------------------------------------------------------------------
+// (h) Annotations over a 3-D view: a legend card and the scene's text labels at their points
+
+/// How a legend entry shows its colour.
+enum class LegendMarker {
+  kDot,       // a filled disc (contact points)
+  kLargeDot,  // a larger disc (the palm's effective contact point)
+  kLine,      // a short thick stroke (edges, normals, paths)
+  kSwatch,    // a rounded square (a solid's colour)
+  kGradient,  // a bar from `color` to `color_end` (poses over time)
+};
+struct LegendEntry {
+  std::string text;
+  Rgba color{0, 0, 0, 1};
+  LegendMarker marker = LegendMarker::kDot;
+  Rgba color_end{0, 0, 0, 1};  // kGradient only
+};
+/// kAuto: the corner whose card covers the fewest of ViewAnnotationData::keep_clear and of the
+/// tags (ties: top left, top right, bottom left, bottom right).
+enum class LegendCorner { kTopLeft, kTopRight, kBottomLeft, kBottomRight, kAuto };
+struct ViewLegend {
+  std::string title;                // bold first line; may be empty
+  std::vector<LegendEntry> entries;  // one line each
+  LegendCorner corner = LegendCorner::kTopLeft;
+};
+struct ViewAnnotationData {
+  /// Drawn when it has a title or entries: a translucent card in the corner, entries top to bottom.
+  ViewLegend legend;
+  /// Text tags: each drawn in a small pill beside the pixel its point projects to through `camera`
+  /// (the camera the view was rendered with), joined to it by a leader line; a tag whose point is
+  /// behind the eye or outside the image is left out. Tags that would overlap move down.
+  std::vector<SceneLabel> labels;
+  Camera camera;
+  /// World points (the scene's geometry) an automatic legend corner should not cover.
+  std::vector<Eigen::Vector3d> keep_clear;
+};
+
 /// Where fonts come from: DejaVuSans.ttf, DejaVuSans-Bold.ttf and DejaVuSansMono.ttf in `font_dir`
 /// (Debian's fonts-dejavu-core).
 struct PanelRendererOptions {
@@ -213,6 +251,10 @@ class PanelRenderer {
   Image RenderTree(const TreePanelData& data, const PanelOptions& options);
   Image RenderSpectrogram(const SpectrogramPanelData& data, const PanelOptions& options);
   Image RenderReviewScreen(const ReviewScreenData& data, const PanelOptions& options);
+  /// `view` with `data` drawn over it, the same size; `scale` (0.5..4) multiplies every length and
+  /// font size (the scale the view was rendered at). The view's pixels outside the legend and the
+  /// tags are kept exactly.
+  Image AnnotateView(const Image& view, const ViewAnnotationData& data, double scale = 1);
 
   struct Impl;  // internal
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "sessions/view_legends.h"
+
 namespace pbd {
 
 render::Rgba VirtualFingerColor(int vf) {
@@ -22,8 +24,8 @@ int FindVirtualFinger(const VirtualFingerConfiguration& best, int finger) {
 }
 
 void AddContactWeb(const GraspRecognition& grasp, const ContactWebSceneOptions& options, render::Scene* scene) {
-  const render::Rgba edge_color{0.12f, 0.14f, 0.18f, 1.0f};
-  const render::Rgba normal_color{0.10f, 0.55f, 0.60f, 1.0f};
+  const render::Rgba& edge_color = kWebEdgeColor;
+  const render::Rgba& normal_color = kWebNormalColor;
   // One representative point per finger (its most distal contact) for the web's rim.
   std::vector<const ContactPoint*> rim;
   const ContactPoint* palm = nullptr;

@@ -22,6 +22,7 @@
 #include "sessions/grasp_hierarchy_panel.h"
 #include "sessions/grasp_report.h"
 #include "sessions/review_panels.h"
+#include "sessions/view_legends.h"
 #include "sessions/scene_builder.h"
 #include "sessions/scene_drawer.h"
 #include "sessions/translation.h"
@@ -110,11 +111,11 @@ render::Scene MakeContactWebScene(const Demonstration& demo, const SubtaskResult
     if (m.name == subtask.object.id) web.meshes.push_back(m);
   }
   for (render::SceneMesh& m : web.meshes) {
-    m.color = {0.80f, 0.84f, 0.90f, 1.0f};
+    m.color = kWebObjectColor;
     m.texture.reset();
     m.uvs.clear();
   }
-  for (const render::SceneCapsule& c : at_k.capsules) web.lines.push_back({c.p_WA, c.p_WB, 3.0f, {0.78f, 0.55f, 0.42f, 1.0f}});
+  for (const render::SceneCapsule& c : at_k.capsules) web.lines.push_back({c.p_WA, c.p_WB, 3.0f, kHandBoneColor});
   AddContactWeb(g, {}, &web);
   return web;
 }
@@ -139,13 +140,14 @@ render::Scene MakeObjectMotionScene(const Demonstration& demo, const SubtaskResu
   if (held == nullptr || u <= g) return scene;
   for (const LoadedObject& o : objects) {
     if (&o == held || o.mesh.triangles.empty()) continue;
-    if (const Eigen::Isometry3d* X = pose_of(g, o.id)) scene.meshes.push_back(MakeSceneMesh(o.mesh, o.id, *X, {0.82f, 0.83f, 0.85f, 1.0f}));
+    if (const Eigen::Isometry3d* X = pose_of(g, o.id)) scene.meshes.push_back(MakeSceneMesh(o.mesh, o.id, *X, kStationaryColor));
   }
   // The path and dots at the object's bounding-box centre (its origin may lie on or under its surface).
   const MeshBounds bounds = CalcMeshBounds(held->mesh);
   const Eigen::Vector3d centre_O = 0.5 * (bounds.min + bounds.max);
   const int shown = std::min(count, u - g + 1);
-  const render::Rgba light{0.78f, 0.86f, 0.96f, 1.0f}, deep{0.12f, 0.32f, 0.66f, 1.0f};
+  const render::Rgba& light = kMotionLightColor;
+  const render::Rgba& deep = kMotionDeepColor;
   for (int i = 0; i < shown; ++i) {
     const int frame = g + static_cast<int>(std::lround(static_cast<double>(i) * (u - g) / (shown - 1)));
     const Eigen::Isometry3d* X = pose_of(frame, held->id);
@@ -154,14 +156,15 @@ render::Scene MakeObjectMotionScene(const Demonstration& demo, const SubtaskResu
     render::Rgba c = light;
     for (int k = 0; k < 3; ++k) c[static_cast<std::size_t>(k)] += a * (deep[static_cast<std::size_t>(k)] - light[static_cast<std::size_t>(k)]);
     scene.meshes.push_back(MakeSceneMesh(held->mesh, held->id + "@" + std::to_string(frame), *X, c));
-    scene.points.push_back({*X * centre_O, 0.004, {0.85f, 0.35f, 0.1f, 1.0f}});
+    scene.points.push_back({*X * centre_O, 0.004, kPathColor});
+    scene.labels.push_back({*X * centre_O, "frame " + std::to_string(frame), kMotionDeepColor});
     frames->push_back(frame);
   }
   const Eigen::Isometry3d* previous = nullptr;
   for (int f = g; f <= u; ++f) {
     const Eigen::Isometry3d* X = pose_of(f, held->id);
     if (X != nullptr && previous != nullptr) {
-      scene.lines.push_back({*previous * centre_O, *X * centre_O, 2.5f, {0.85f, 0.35f, 0.1f, 1.0f}});
+      scene.lines.push_back({*previous * centre_O, *X * centre_O, 2.5f, kPathColor});
     }
     if (X != nullptr) previous = X;
   }
@@ -471,13 +474,19 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
     Demonstration adjusted = demo;
     if (s.grasp) adjusted.frames[shown_frame].X_WH = AdjustedHandPose(demo.frames[shown_frame].X_WH, *s.grasp);
     const render::Scene scene = KeepOnly(MakeHandObjectScene(adjusted, shown_frame, objects), s.object.id);
-    save(drawer.Draw(scene, FrameOn(scene, render::CameraPreset::kIso, aspect, 1.05), 640, 480), tag + "_grasp.png");
+    bool textured = false;
+    for (const LoadedObject& o : objects) textured = textured || (o.id == s.object.id && o.texture != nullptr);
+    save(drawer.DrawAnnotated(scene, FrameOn(scene, render::CameraPreset::kIso, aspect, 1.05), 640, 480,
+                              MakeGraspViewLegend(s, shown_frame, textured)),
+         tag + "_grasp.png");
     sec.images.push_back({tag + "_grasp.png", "grasp",
                           "Frame " + std::to_string(shown_frame) + ": the grasp as recognised (g = " +
                               std::to_string(s.grasp_frame) + ").", 480});
     if (s.grasp) {
       const render::Scene web = MakeContactWebScene(demo, s, objects);
-      save(drawer.Draw(web, FrameOn(web, render::CameraPreset::kIso, aspect, 1.02), 640, 480), tag + "_contact_web.png");
+      save(drawer.DrawAnnotated(web, FrameOn(web, render::CameraPreset::kIso, aspect, 1.02), 640, 480,
+                                MakeContactWebLegend(*s.grasp, s.object.id)),
+           tag + "_contact_web.png");
       sec.images.push_back({tag + "_contact_web.png", "contact web",
                             "Contact web at frame " + std::to_string(s.grasp->frame) +
                                 " (Kang §5.4.1): contacts coloured by virtual finger (VF1 red, VF2 blue, VF3 green), "
@@ -488,7 +497,8 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
       std::vector<int> motion_frames;
       const render::Scene motion = MakeObjectMotionScene(demo, s, objects, 5, &motion_frames);
       if (!motion_frames.empty()) {
-        save(drawer.Draw(motion, FrameOn(motion, render::CameraPreset::kIso, aspect, 1.08), 640, 480),
+        save(drawer.DrawAnnotated(motion, FrameOn(motion, render::CameraPreset::kIso, aspect, 1.08), 640, 480,
+                                  MakeObjectMotionLegend(s, motion_frames, motion)),
              tag + "_object_motion.png");
         std::string shown;
         for (int f : motion_frames) shown += (shown.empty() ? "" : ", ") + std::to_string(f);
@@ -506,7 +516,9 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
     for (const auto& [frame, what] : keys) {
       const render::Scene ks = MakeHandObjectScene(demo, frame, objects);
       const std::string file = tag + "_frame" + std::to_string(frame) + ".png";
-      save(drawer.Draw(ks, FrameOn(ks, render::CameraPreset::kIso, aspect, 1.05), 320, 240), file);
+      save(drawer.DrawAnnotated(ks, FrameOn(ks, render::CameraPreset::kIso, aspect, 1.05), 320, 240,
+                                MakeKeyFrameLegend(frame, what, demo.frames[static_cast<std::size_t>(frame)].t)),
+           file);
       sec.images.push_back({file, what, "Frame " + std::to_string(frame) + ": " + what + ".", 320});
     }
     if (!hierarchy_image.empty()) {

@@ -7,6 +7,7 @@
 
 #include "render/camera.h"
 #include "render/image.h"
+#include "render/panels.h"
 #include "render/renderer.h"
 #include "render/scene.h"
 
@@ -22,11 +23,21 @@ class SceneDrawer {
   render::Image Draw(const render::Scene& scene, const render::Camera& camera, int width, int height);
   const std::string& fallback_reason() const { return fallback_reason_; }
 
+  /// Draw(), then the scene's labels and `legend` over it (render::PanelRenderer::AnnotateView, at
+  /// this drawer's scale). The panel renderer starts on first use; when it cannot start (no EGL)
+  /// the view is returned as drawn and annotation_note() says why.
+  render::Image DrawAnnotated(const render::Scene& scene, const render::Camera& camera, int width, int height,
+                              const render::ViewLegend& legend);
+  const std::string& annotation_note() const { return annotation_note_; }
+
  private:
   render::RendererKind kind_;
   int scale_;
   std::unique_ptr<render::Renderer> renderer_;
   std::string fallback_reason_;
+  std::unique_ptr<render::PanelRenderer> panels_;
+  bool panels_tried_ = false;
+  std::string annotation_note_;
 };
 
 /// A camera framing every piece of `scene` from `preset`.

@@ -5,17 +5,19 @@
 #include <optional>
 
 #include "core/error.h"
+#include "core/grasp_taxonomy.h"
 #include "io/file_util.h"
 #include "render/video.h"
 #include "sessions/review.h"
 #include "sessions/robot_scene.h"
 #include "sessions/scene_drawer.h"
+#include "sessions/view_legends.h"
 
 namespace pbd {
 namespace {
 
-const render::Rgba kRobotColor{0.55f, 0.58f, 0.64f, 1.0f};
-const render::Rgba kObjectColor{0.58f, 0.70f, 0.86f, 1.0f};
+constexpr render::Rgba kRobotColor = kRobotBodyColor;
+const render::Rgba kObjectColor = HandObjectSceneOptions{}.object_color;
 
 const Eigen::Isometry3d* PoseAt(const Demonstration& demo, int frame, const std::string& id) {
   for (const ObjectPose& p : demo.frames[static_cast<std::size_t>(frame)].objects) {
@@ -163,7 +165,7 @@ ExecutionMedia WriteExecutionMedia(const RobotSystem& robot, const TaskTranslati
   render::Image grid, row;
   for (std::size_t i = 0; i < out.snapshot_times.size(); ++i) {
     const render::Scene s = scene_at(out.snapshot_times[i]);
-    row = JoinSideBySide(row, drawer.Draw(s, camera, 320, 240));
+    row = JoinSideBySide(row, drawer.DrawAnnotated(s, camera, 320, 240, MakeExecutionLegend(plan, out.snapshot_times[i])));
     if (row.width >= 3 * 320 || i + 1 == out.snapshot_times.size()) {
       grid = JoinAbove(grid, row);
       row = render::Image();
@@ -195,11 +197,11 @@ render::Scene MakeRobotGraspScene(const RobotSystem& robot, const MappedGrasp& g
   const RobotSceneModel hand(robot.hand(), kRobotColor);
   hand.AddToScene(robot.hand().CalcLinkPoses(grasp.q, grasp.X_WB), &scene);
   for (const RobotContact& c : grasp.contacts) {
-    scene.points.push_back({c.p_WC, 0.003, {0.85f, 0.1f, 0.1f, 1.0f}});
+    scene.points.push_back({c.p_WC, 0.003, kRobotContactColor});
     render::SceneLine l;
     l.p_WA = c.p_WC;
     l.p_WB = c.p_WC + 0.02 * c.n_W;
-    l.color = {0.85f, 0.1f, 0.1f, 1.0f};
+    l.color = kRobotContactColor;
     scene.lines.push_back(l);
   }
   return scene;
@@ -250,7 +252,9 @@ TranslationImages WriteTranslationImages(const RobotSystem& robot, const TaskTra
     both.meshes.insert(both.meshes.end(), robot_scene.meshes.begin(), robot_scene.meshes.end());
     both.capsules.insert(both.capsules.end(), robot_scene.capsules.begin(), robot_scene.capsules.end());
     const render::Camera camera = FrameOn(both, render::CameraPreset::kIso, 480.0 / 400.0, 1.02);
-    const render::Image img = JoinSideBySide(drawer.Draw(human, camera, 480, 400), drawer.Draw(robot_scene, camera, 480, 400));
+    const render::Image img = JoinSideBySide(
+        drawer.DrawAnnotated(human, camera, 480, 400, MakeHumanGraspLegend(sub, frame, object->id)),
+        drawer.DrawAnnotated(robot_scene, camera, 480, 400, MakeRobotGraspLegend(robot.hand_name(), st, object->id)));
     const std::filesystem::path file = out_dir / (tag + "_grasp.png");
     render::SaveImagePng(img, file);
     out.files.push_back(file);
@@ -263,7 +267,14 @@ TranslationImages WriteTranslationImages(const RobotSystem& robot, const TaskTra
       const int frame = p.frame >= 0 ? p.frame : 0;
       const render::Scene scene = MakeRobotTaskScene(robot, system, p.q_arm, p.q_hand, demo, frame, inputs.objects);
       const std::filesystem::path file = out_dir / ("subtask_" + std::to_string(p.subtask) + "_robot.png");
-      render::SaveImagePng(drawer.Draw(scene, FrameOn(scene, render::CameraPreset::kIso, 640.0 / 480.0, 1.05), 640, 480), file);
+      render::ViewLegend legend;
+      legend.corner = render::LegendCorner::kAuto;
+      legend.title = robot.arm_name() + " + " + robot.hand_name() + " at subtask " + std::to_string(p.subtask) + "'s grasp";
+      legend.entries.push_back({"robot arm and hand", kRobotColor, render::LegendMarker::kSwatch});
+      legend.entries.push_back({"objects at frame " + std::to_string(frame), kObjectColor, render::LegendMarker::kSwatch});
+      render::SaveImagePng(drawer.DrawAnnotated(scene, FrameOn(scene, render::CameraPreset::kIso, 640.0 / 480.0, 1.05), 640, 480,
+                                                legend),
+                           file);
       out.files.push_back(file);
     }
   }

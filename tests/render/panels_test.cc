@@ -324,6 +324,109 @@ TEST(PanelsTest, EmptyPanelsAndTinyImagesDraw) {
   EXPECT_EQ(one.width, 100);
 }
 
+// ---- (h) annotations over a 3-D view ----------------------------------------------------------
+
+// A 640 × 480 view with structure everywhere (a rendered box on the grid), the camera it was drawn with.
+struct AnnotatedView {
+  Image view;
+  Camera camera;
+};
+const AnnotatedView& BoxView() {
+  static const AnnotatedView v = [] {
+    Scene scene;
+    SceneMesh box;
+    box.name = "box";
+    for (int i = 0; i < 8; ++i) box.vertices.emplace_back((i & 1) ? 0.1f : -0.1f, (i & 2) ? 0.1f : -0.1f, (i & 4) ? 0.2f : 0.0f);
+    box.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                     {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    box.color = {0.55f, 0.62f, 0.75f, 1};
+    scene.meshes.push_back(box);
+    AnnotatedView out;
+    out.camera = MakeFramingCamera(CalcSceneBounds(scene), CameraPreset::kIso, 640.0 / 480.0, 1.3);
+    out.view = Renderer::Make(RendererKind::kEgl)->Render(scene, out.camera, {});
+    return out;
+  }();
+  return v;
+}
+
+ViewAnnotationData MakeBoxAnnotations() {
+  ViewAnnotationData d;
+  d.camera = BoxView().camera;
+  d.legend.title = "Contact web \xC2\xB7 {(1)(2345)}";
+  d.legend.entries = {{"VF1: thumb", {0.85f, 0.15f, 0.12f, 1}, LegendMarker::kDot},
+                      {"VF2: index, middle, ring, little", {0.15f, 0.35f, 0.85f, 1}, LegendMarker::kDot},
+                      {"palm contact point", {0.85f, 0.15f, 0.12f, 1}, LegendMarker::kLargeDot},
+                      {"object normal", {0.05f, 0.55f, 0.6f, 1}, LegendMarker::kLine},
+                      {"box", {0.55f, 0.62f, 0.75f, 1}, LegendMarker::kSwatch},
+                      {"frames 12 \xE2\x86\x92 40", {0.78f, 0.86f, 0.96f, 1}, LegendMarker::kGradient, {0.12f, 0.32f, 0.66f, 1}}};
+  d.labels = {{Eigen::Vector3d(0.1, -0.1, 0.2), "corner (0.1, \xE2\x88\x92" "0.1, 0.2)", {0.1f, 0.2f, 0.5f, 1}},
+              {Eigen::Vector3d(0.1, -0.1, 0.19), "an overlapping tag moves down", {0.5f, 0.1f, 0.1f, 1}},
+              {Eigen::Vector3d(-0.1, 0.1, 0.0), "far corner", {0.1f, 0.1f, 0.1f, 1}}};
+  return d;
+}
+
+TEST(PanelsGoldenTest, ViewAnnotations) {
+  testing::ExpectMatchesGolden(Panels().AnnotateView(BoxView().view, MakeBoxAnnotations()), "panel_view_annotations");
+}
+
+// The view's pixels survive exactly where nothing is drawn; the legend card sits in its corner;
+// a tag's anchor dot is on the pixel its point projects to.
+TEST(PanelsProbeTest, AnnotationsKeepTheViewAndMarkTheProjectedPoint) {
+  const AnnotatedView& v = BoxView();
+  EXPECT_EQ(Panels().AnnotateView(v.view, {}).rgb, v.view.rgb);  // nothing to draw: the same bytes
+  ViewAnnotationData d;
+  d.camera = v.camera;
+  d.legend.title = "legend";
+  d.legend.corner = LegendCorner::kBottomRight;
+  const Eigen::Vector3d p_W(-0.1, -0.1, 0.2);
+  d.labels = {{p_W, "tag", {0.8f, 0.1f, 0.1f, 1}}};
+  const Image a = Panels().AnnotateView(v.view, d);
+  ASSERT_EQ(a.width, v.view.width);
+  ASSERT_EQ(a.height, v.view.height);
+  Eigen::Vector2d px;
+  ASSERT_TRUE(ProjectToPixel(v.camera, a.width, a.height, p_W, &px));
+  const int ax = static_cast<int>(px.x()), ay = static_cast<int>(px.y());
+  const std::uint8_t* dot = a.at(ax, ay);
+  EXPECT_GT(dot[0], 150) << "the anchor dot is the label's red";
+  EXPECT_LT(dot[1], 90);
+  // The legend card (near-white) is in the bottom-right corner, 10 px in; the top-left is untouched.
+  const std::uint8_t* card = a.at(a.width - 16, a.height - 16);
+  EXPECT_GT(card[0], 235);
+  EXPECT_GT(card[2], 235);
+  int changed_far = 0;
+  for (int y = 0; y < 120; ++y) {
+    for (int x = 0; x < 160; ++x) changed_far += a.at(x, y)[0] != v.view.at(x, y)[0];
+  }
+  EXPECT_EQ(changed_far, 0);
+  // A point behind the eye or outside the image is left out: the same bytes as without it.
+  ViewAnnotationData hidden = d;
+  hidden.labels.push_back({v.camera.p_WE + (v.camera.p_WE - v.camera.p_WT), "behind", {0, 0, 0, 1}});
+  hidden.labels.push_back({v.camera.p_WT + 50.0 * v.camera.up_W.normalized(), "off screen", {0, 0, 0, 1}});
+  EXPECT_EQ(Panels().AnnotateView(v.view, hidden).rgb, a.rgb);
+}
+
+TEST(PanelsTest, AnnotationsRejectBadInput) {
+  PanelRenderer& r = Panels();
+  const Image& view = BoxView().view;
+  EXPECT_THAT([&] { r.AnnotateView(Image{}, {}); },
+              ThrowsMessage<InputError>(StrEq("view annotations: view: expected an RGB image with pixels, got 0x0 with 0 bytes")));
+  EXPECT_THAT([&] { r.AnnotateView(view, {}, 8); }, ThrowsMessage<InputError>(StrEq("view annotations: scale: expected 0.5..4, got 8")));
+  ViewAnnotationData d = MakeBoxAnnotations();
+  d.labels[1].p_W.x() = std::nan("");
+  EXPECT_THAT([&] { r.AnnotateView(view, d); },
+              ThrowsMessage<InputError>(StrEq("view annotations: label 'an overlapping tag moves down' (labels[1]): expected a finite point")));
+  d = MakeBoxAnnotations();
+  d.camera.p_WE = d.camera.p_WT;
+  EXPECT_THAT([&] { r.AnnotateView(view, d); }, ThrowsMessage<InputError>(HasSubstr("camera: ")));
+  d = MakeBoxAnnotations();
+  d.legend.entries[0].color[1] = INFINITY;
+  EXPECT_THAT([&] { r.AnnotateView(view, d); },
+              ThrowsMessage<InputError>(StrEq("view annotations: legend entry 'VF1: thumb': color: expected finite components")));
+  // A tiny view and a long legend: drawn, clipped, never a crash.
+  Image tiny = Image::Make(4, 3);
+  EXPECT_EQ(r.AnnotateView(tiny, MakeBoxAnnotations()).width, 4);
+}
+
 TEST(PanelsTest, MissingFontsSayWhatToInstall) {
   EXPECT_THAT([] { PanelRenderer::Make({"/nonexistent/fonts"}); },
               ThrowsMessage<RendererUnavailable>(
