@@ -164,15 +164,33 @@ Eigen::Isometry3d MakePose(const Eigen::Matrix3d& R, const Eigen::Vector3d& p) {
 
 // X_OH of the grasp. Side grasp (pick-and-place, insert): fingers along +x_O, thumb up, the palm
 // against the object's −y side (as core/demo_synthesizer.cc). Top grasp (screw): fingers pointing
-// down, the wrist above and 4 cm to +x of the screw axis, so turning about the axis moves the
-// wrist on a 4 cm circle.
+// down and closed on the head — the fingertip polygon centroid C_a (§4.3 eq. 4, the point §6.5.1
+// compares with the objects) on the screw axis at grasp_height — the wrist above and to +x of the
+// axis, so turning about the axis moves the wrist on a circle.
 Eigen::Isometry3d GraspInObject(ManipulationKind kind, const ObjectInfo& obj, const HandModelParams& hand) {
   Eigen::Matrix3d R_OH;
   if (kind == ManipulationKind::kScrew) {
     R_OH.col(0) = -Eigen::Vector3d::UnitZ();
     R_OH.col(1) = Eigen::Vector3d::UnitY();
     R_OH.col(2) = Eigen::Vector3d::UnitX();
-    return MakePose(R_OH, Eigen::Vector3d(0.04, 0, obj.grasp_height + 0.7 * hand.hand_length));
+    // Tilted 45° about y_O, the fingertips forward of the wrist: C_a comes lower relative to the
+    // curled fingers (docs/segmentation.md "Synthesizer").
+    R_OH = Eigen::AngleAxisd(DegToRad(-45), Eigen::Vector3d::UnitY()).toRotationMatrix() * R_OH;
+    HandJoints q = GraspPosture(obj.grasp_radius);
+    SetDips(&q);
+    const HandPose pose = HandModel::Make(hand).CalcForwardKinematics(q);
+    const Eigen::Vector3d p_HC = CalcFingertipPolygon(pose.p_HF, Eigen::Vector3d::Zero()).p_C;
+    Eigen::Vector3d p_OH = Eigen::Vector3d(0, 0, obj.grasp_height) - R_OH * p_HC;
+    // No part of the hand below the table (z_O = 0) plus 3 mm: the curled fingers reach lower than C_a.
+    double z_min = 1e9;
+    for (const PosedSegment& seg : pose.segments) {
+      for (const Eigen::Vector3d& e : {seg.p_HA, seg.p_HB}) z_min = std::min(z_min, (R_OH * e + p_OH).z() - seg.radius);
+    }
+    for (const PalmPiece& piece : pose.palm) {
+      for (const Eigen::Vector3d& v : piece.p_HV) z_min = std::min(z_min, (R_OH * v + p_OH).z());
+    }
+    p_OH.z() += std::max(0.0, 0.003 - z_min);
+    return MakePose(R_OH, p_OH);
   }
   R_OH.col(0) = Eigen::Vector3d::UnitX();
   R_OH.col(1) = Eigen::Vector3d::UnitZ();

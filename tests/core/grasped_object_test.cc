@@ -87,23 +87,21 @@ TEST(GraspedObjectTest, IdentifiedInEverySubtaskOfSynthesizedSet) {
     ASSERT_EQ(found.size(), task.truth.subtasks.size());
     for (size_t s = 0; s < found.size(); ++s) {
       const bool ok = found[s].object_id == task.truth.subtasks[s].object_id;
-      if (task.truth.subtasks[s].kind == ManipulationKind::kScrew) {
-        // The synthesizer's top grasp holds the fingertips ~7 cm above the screw head (its
-        // GraspInObject), so a neighbour on the 5 cm layout grid can be nearer: counted, reported.
-        ++screw_total;
-        screw_correct += ok ? 1 : 0;
-        continue;
-      }
-      ++total;
-      correct += ok ? 1 : 0;
+      const bool screw = task.truth.subtasks[s].kind == ManipulationKind::kScrew;
+      (screw ? screw_total : total) += 1;
+      (screw ? screw_correct : correct) += ok ? 1 : 0;
       EXPECT_TRUE(ok) << "seed " << seed << " subtask " << s + 1 << ": " << found[s].object_id;
-      EXPECT_LT(found[s].distance, 0.03);
+      EXPECT_LT(found[s].distance, 0.03) << "seed " << seed << " subtask " << s + 1;
+      // The runner-up is clearly farther: the nearest is not a near tie.
+      EXPECT_GT(found[s].margin, 0.005) << "seed " << seed << " subtask " << s + 1;
     }
   }
   std::printf("[ report   ] grasped object: %d/%d pick-and-place and insert subtasks, %d/%d screw subtasks\n",
               correct, total, screw_correct, screw_total);
   EXPECT_GT(total, 15);
   EXPECT_EQ(correct, total);
+  EXPECT_GE(screw_total, 8);
+  EXPECT_EQ(screw_correct, screw_total);
 }
 
 }  // namespace
