@@ -1,8 +1,12 @@
 #include "core/range_simulation.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "core/demonstration.h"
 #include "core/error.h"
@@ -74,15 +78,95 @@ RangeImage SimulateRangeImage(const RayCastScene& scene, const RangeCamera& came
   const Eigen::Vector3f p_WS = (camera.X_WC * model.p_C_secondary).cast<float>();
   const bool noisy = model.noise_constant > 0 || model.noise_quadratic > 0;
   if (labels != nullptr) labels->assign(n, -1);
-  SeededRandom rng(model.seed);
   std::vector<float> x_C(w);
   for (size_t u = 0; u < w; ++u) x_C[u] = static_cast<float>((static_cast<double>(u) - K.cx) / K.fx);
-  // One image row at a time (small buffers: no large allocations per image).
-  std::vector<RayQuery> rays(w), back;
-  std::vector<float> dir_z(w);
-  std::vector<RayBatchHit> hits;
-  std::vector<char> shadowed;
-  bool have_spare = false;  // Box–Muller gives two normals per pair of draws: the sine one is kept
+  // The geometry of a row (independent per pixel, so rows are cast on several threads): per pixel
+  // its depth when it is a candidate — hit, in range, not too oblique — and whether the second
+  // viewpoint sees it. The random draws then go over the rows in one fixed row-major order (below),
+  // so the image does not depend on the thread count or on which thread cast a row.
+  std::vector<double> z_cand(n, std::nan(""));  // NaN: not a candidate
+  std::vector<char> shadow(n, 0);
+  std::vector<int> object(labels != nullptr ? n : 0, -1);
+  struct RowBuffers {
+    std::vector<RayQuery> rays, back;
+    std::vector<float> dir_z;
+    std::vector<RayBatchHit> hits;
+    std::vector<char> shadowed;
+    std::vector<size_t> valid;
+  };
+  const auto cast_row = [&](RowBuffers& b, int v) {
+    std::vector<RayQuery>& rays = b.rays;
+    std::vector<float>& dir_z = b.dir_z;
+    std::vector<size_t>& valid = b.valid;
+    rays.resize(w);
+    dir_z.resize(w);
+    const float y = static_cast<float>((v - K.cy) / K.fy);
+    for (size_t u = 0; u < w; ++u) {
+      const float inv = 1.0f / std::sqrt(x_C[u] * x_C[u] + y * y + 1.0f);
+      rays[u].origin_W = p_WC;
+      rays[u].direction_W = R_WC * Eigen::Vector3f(x_C[u] * inv, y * inv, inv);
+      rays[u].t_max = static_cast<float>(model.max_range) / inv;
+      dir_z[u] = inv;
+    }
+    scene.CastRays(rays, &b.hits);
+    valid.clear();
+    const size_t row = static_cast<size_t>(v) * w;
+    for (size_t u = 0; u < w; ++u) {
+      const RayBatchHit& h = b.hits[u];
+      const float z = h.distance * dir_z[u];
+      if (h.object < 0 || !(z >= model.min_range) || -h.cos_incidence < cos_max) continue;
+      valid.push_back(u);
+      z_cand[row + u] = static_cast<double>(h.distance) * dir_z[u];
+      if (labels != nullptr) object[row + u] = h.object;
+    }
+    if (!shadows) return;
+    // Kang §3.1–3.2 occlusion: the surface point must also be seen from the second viewpoint.
+    b.back.resize(valid.size());
+    for (size_t k = 0; k < valid.size(); ++k) {
+      const size_t u = valid[k];
+      const Eigen::Vector3f p = rays[u].origin_W + b.hits[u].distance * rays[u].direction_W;
+      const Eigen::Vector3f d = p - p_WS;
+      const float len = d.norm();
+      b.back[k].origin_W = p_WS;
+      b.back[k].direction_W = d / len;
+      b.back[k].t_max = len * (1.0f - 1e-4f) - 1e-4f;
+    }
+    scene.CastOcclusionRays(b.back, &b.shadowed);
+    for (size_t k = 0; k < valid.size(); ++k) shadow[row + valid[k]] = b.shadowed[k];
+  };
+  // Rows are handed out by a counter; the calling thread draws row v as soon as it is cast and
+  // casts rows itself while it waits.
+  const int height = img.height;
+  std::atomic<int> next_row{0};
+  std::vector<std::atomic<char>> ready(static_cast<size_t>(height));
+  const auto take_and_cast = [&](RowBuffers& b) {
+    const int v = next_row.fetch_add(1);
+    if (v >= height) return false;
+    cast_row(b, v);
+    ready[static_cast<size_t>(v)].store(1, std::memory_order_release);
+    return true;
+  };
+  const int helpers = n < 4096 ? 0 : std::clamp(static_cast<int>(std::thread::hardware_concurrency()) - 1, 0, 3);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < helpers; ++t) {
+    pool.emplace_back([&] {
+      RowBuffers b;
+      while (take_and_cast(b)) {
+      }
+    });
+  }
+  struct Join {
+    std::vector<std::thread>& pool;
+    ~Join() {
+      for (std::thread& th : pool) th.join();
+    }
+  } join{pool};
+  RowBuffers mine;
+  // The random draws in a fixed order over the candidate pixels (row-major): dropout gaps (one
+  // uniform per dropped pixel: `keep` pixels survive before the next one drops), then the noise
+  // (Box–Muller, both branches used in turn).
+  SeededRandom rng(model.seed);
+  bool have_spare = false;
   double spare = 0;
   const auto Normal = [&]() {
     if (have_spare) {
@@ -96,10 +180,6 @@ RangeImage SimulateRangeImage(const RayCastScene& scene, const RangeCamera& came
     have_spare = true;
     return r * std::cos(2 * 3.14159265358979323846 * u2);
   };
-  std::vector<size_t> valid;
-  valid.reserve(w);
-  // Dropout as i.i.d. Bernoulli(p) over the candidate pixels, drawn as geometric gaps (one uniform
-  // per dropped pixel rather than one per pixel): `keep` pixels survive before the next one drops.
   const double p_drop = model.dropout_probability;
   const double log_keep = p_drop > 0 && p_drop < 1 ? std::log1p(-p_drop) : 0.0;
   const auto DrawGap = [&]() -> double {
@@ -108,52 +188,23 @@ RangeImage SimulateRangeImage(const RayCastScene& scene, const RangeCamera& came
     return std::floor(std::log(1.0 - rng.Uniform01()) / log_keep);
   };
   double keep = DrawGap();
-  for (int v = 0; v < img.height; ++v) {
-    const float y = static_cast<float>((v - K.cy) / K.fy);
-    for (size_t u = 0; u < w; ++u) {
-      const float inv = 1.0f / std::sqrt(x_C[u] * x_C[u] + y * y + 1.0f);
-      rays[u].origin_W = p_WC;
-      rays[u].direction_W = R_WC * Eigen::Vector3f(x_C[u] * inv, y * inv, inv);
-      rays[u].t_max = static_cast<float>(model.max_range) / inv;
-      dir_z[u] = inv;
+  for (int v = 0; v < height; ++v) {
+    while (ready[static_cast<size_t>(v)].load(std::memory_order_acquire) == 0) {
+      if (!take_and_cast(mine)) std::this_thread::yield();
     }
-    scene.CastRays(rays, &hits);
-    valid.clear();
-    for (size_t u = 0; u < w; ++u) {
-      const RayBatchHit& h = hits[u];
-      const float z = h.distance * dir_z[u];
-      if (h.object < 0 || !(z >= model.min_range) || -h.cos_incidence < cos_max) continue;
-      valid.push_back(u);
-    }
-    if (shadows) {
-      // Kang §3.1–3.2 occlusion: the surface point must also be seen from the second viewpoint.
-      back.resize(valid.size());
-      for (size_t k = 0; k < valid.size(); ++k) {
-        const size_t u = valid[k];
-        const Eigen::Vector3f p = rays[u].origin_W + hits[u].distance * rays[u].direction_W;
-        const Eigen::Vector3f d = p - p_WS;
-        const float len = d.norm();
-        back[k].origin_W = p_WS;
-        back[k].direction_W = d / len;
-        back[k].t_max = len * (1.0f - 1e-4f) - 1e-4f;
-      }
-      scene.CastOcclusionRays(back, &shadowed);
-    }
-    for (size_t k = 0; k < valid.size(); ++k) {
-      const size_t u = valid[k];
-      // Draws in a fixed order over the candidate pixels (row-major): dropout gaps, then the noise.
+    for (size_t i = static_cast<size_t>(v) * w, end = i + w; i < end; ++i) {
+      const double z = z_cand[i];
+      if (std::isnan(z)) continue;
       if (keep <= 0) {
         keep = DrawGap();
         continue;
       }
       keep -= 1;
-      const double z = static_cast<double>(hits[u].distance) * dir_z[u];
       const double sigma = model.noise_constant + model.noise_quadratic * z * z;
       const double zn = noisy ? z + sigma * Normal() : z;
-      if ((shadows && shadowed[k] != 0) || !(zn > 0)) continue;
-      const size_t i = static_cast<size_t>(v) * w + u;
+      if (shadow[i] != 0 || !(zn > 0)) continue;
       img.depth[i] = static_cast<float>(zn);
-      if (labels != nullptr) (*labels)[i] = hits[u].object;
+      if (labels != nullptr) (*labels)[i] = object[i];
     }
   }
   return img;
