@@ -136,6 +136,11 @@ int Run(int argc, char** argv) {
   synth_cmd->add_flag("!--no-object-tracking", synth.track_objects,
                       "Objects only before/after the task (the Version 1 system, §3.1)");
   synth_cmd->add_option("--name", synth.name, "Recording name (default: the file's stem)");
+  synth_cmd->add_option("--range-images", synth.range_images,
+                        "Also write simulated range images beside the recording and leave out the object poses they "
+                        "are to recover: version1 (light stripe, before and after a 1-task, Kang §3.1) or version2 "
+                        "(multibaseline stereo at every frame, §3.2)")
+      ->check(CLI::IsMember({"version1", "version2"}));
   synth_cmd->add_option("--scenario", synth.scenario,
                         "A bundled scenario instead of random subtasks: chapter8_peg_insertion (Kang §8.2) or "
                         "four_task_screw");

@@ -23,8 +23,9 @@
 namespace pbd {
 
 /// The session file format version this build writes. It reads this one and every earlier one
-/// (docs/sessions.md "Versions"): version 1 (no robots) is migrated on reading.
-inline constexpr int kSessionFormatVersion = 2;
+/// (docs/sessions.md "Versions"): version 1 (no robots) and version 2 (no range analysis) are
+/// migrated on reading.
+inline constexpr int kSessionFormatVersion = 3;
 
 enum class AcceptanceState { kPending, kAccepted, kRejected };
 /// "pending", "accepted", "rejected".
@@ -139,6 +140,27 @@ struct RepetitiveMotionSummary {
   Eigen::Vector3d axis_W = Eigen::Vector3d::UnitZ(); ///< the screw axis (unit, W)
 };
 
+/// The object's pose against one range image (Kang §6.3.1, §6.5.2).
+struct RangePose {
+  int frame = 0;                                           ///< the range image's frame
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  ///< refined against that image
+  /// The first approximation: Version 2 the tracker's (chained), Version 1 before the task the
+  /// elevation-map placement, after it the pose carried by ΔT (§6.3.2).
+  Eigen::Isometry3d X_WO_initial = Eigen::Isometry3d::Identity();
+  bool refined = true;       ///< false: too few range points near the object, the first approximation kept
+  double rms = 0;            ///< m, of the fit's inliers
+  int points = 0;            ///< range points used
+  double penetration = 0;    ///< m, deepest point of the object inside a stationary one (Version 2)
+};
+
+/// A subtask's range-based analysis (docs/task-analysis.md "In the pipeline").
+struct RangeAnalysis {
+  /// 1: the 3-pass analysis of a 1-task (§6.3.1; poses before and after the task), 2: per-frame
+  /// tracking through the manipulation (§6.5.2; one pose per frame g..u).
+  int version = 2;
+  std::vector<RangePose> poses;
+};
+
 /// One subtask's results.
 struct SubtaskResult {
   int subtask = 1;         ///< 1-based
@@ -156,6 +178,9 @@ struct SubtaskResult {
   std::optional<Eigen::Isometry3d> X_WO_grasp;
   std::optional<Eigen::Isometry3d> X_WO_release;
   std::vector<RepetitiveMotionSummary> repetitive_motion;  ///< Kang §6.7; empty: none found
+  /// From the recording's range images, when it has them; then X_WO_grasp / X_WO_release are its
+  /// poses (Version 1: before and after; Version 2: at g and u).
+  std::optional<RangeAnalysis> range;
   std::vector<std::string> warnings;
   Acceptance acceptance;
 };

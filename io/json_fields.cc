@@ -191,6 +191,12 @@ nlohmann::ordered_json WriteJsonVector3(const Eigen::Vector3d& v) {
   return nlohmann::ordered_json::array({v.x(), v.y(), v.z()});
 }
 
+nlohmann::ordered_json WriteJsonExactPose(const Eigen::Isometry3d& X) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (int r = 0; r < 3; ++r) rows.push_back(nlohmann::ordered_json::array({X.linear()(r, 0), X.linear()(r, 1), X.linear()(r, 2)}));
+  return {{"position", WriteJsonVector3(X.translation())}, {"rotation", rows}};
+}
+
 nlohmann::ordered_json WriteJsonPose(const Eigen::Isometry3d& X) {
   Eigen::Quaterniond q(X.rotation());
   q.normalize();

@@ -102,6 +102,10 @@ nlohmann::ordered_json WriteJsonNumberOrNull(double value);
 /// A pose as every written format has it: {"position": [x, y, z], "quaternion": [w, x, y, z]}
 /// (unit quaternion with w ≥ 0).
 nlohmann::ordered_json WriteJsonPose(const Eigen::Isometry3d& X);
+/// {"position": [x, y, z], "rotation": [[r00, r01, r02], [..], [..]]}: the rotation matrix itself
+/// (rows), every number with all its digits, so the pose reads back bit-identical
+/// (detail::JsonReader::ExactPose).
+nlohmann::ordered_json WriteJsonExactPose(const Eigen::Isometry3d& X);
 
 /// [x, y, z].
 nlohmann::ordered_json WriteJsonVector3(const Eigen::Vector3d& v);

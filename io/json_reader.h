@@ -101,6 +101,17 @@ class JsonReader {
     X.translation() = Vec(v, p, "position");
     return X;
   }
+  /// A pose as WriteJsonExactPose writes it.
+  Eigen::Isometry3d ExactPose(const json& obj, const std::string& path, const std::string& key) const {
+    const std::string p = JoinJsonPath(path, key);
+    const json& v = Field(obj, path, key);
+    if (!v.is_object()) ThrowJsonFieldError(source_, p, "a pose {position, rotation}", v);
+    Keys(v, p, {"position", "rotation"});
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = ReadJsonRotationMatrix(Field(v, p, "rotation"), source_, JoinJsonPath(p, "rotation"));
+    X.translation() = Vec(v, p, "position");
+    return X;
+  }
   const std::string& source() const { return source_; }
 
  protected:

@@ -1,5 +1,7 @@
 #include "io/range_image_io.h"
 
+#include "io/content_hash.h"
+
 #include <cmath>
 #include <vector>
 
@@ -145,6 +147,17 @@ RangeImage LoadRangeImage(const std::filesystem::path& path) {
   const std::filesystem::path depth_path = ResolveRelative(sidecar.parent_path(), s.depth_name);
   const std::string bytes = ReadFileBytes(depth_path);
   return Decode(std::move(s), bytes, format, source);
+}
+
+std::string CalcRangeImageHash(const std::filesystem::path& path) {
+  std::filesystem::path sidecar = path;
+  if (Lower(path.extension().string()) != ".json") sidecar.replace_extension(".json");
+  const std::string source = sidecar.string();
+  const std::string text = ReadFileBytes(sidecar);
+  const Sidecar s = ParseSidecar(text, source);
+  DepthFormatOf(s.depth_name, source);
+  const std::string bytes = ReadFileBytes(ResolveRelative(sidecar.parent_path(), s.depth_name));
+  return CalcContentHash(CalcContentHash(text) + "|" + CalcContentHash(bytes));
 }
 
 void SaveRangeImage(const RangeImage& image, const std::filesystem::path& path, RangeDepthEncoding encoding,

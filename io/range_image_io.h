@@ -20,6 +20,11 @@ enum class RangeDepthEncoding { kPng16Millimetres, kTiffFloat32Metres };
 /// ValidateRangeImage. A warning-free image may still have no valid pixel (see CountValidPixels).
 RangeImage LoadRangeImage(const std::filesystem::path& path);
 
+/// The content hash (io/content_hash.h) of the files a range image is: its sidecar and the depth
+/// file it names, as LoadRangeImage finds them from `path`. Throws InputError as LoadRangeImage for
+/// a missing or unreadable file or a sidecar it cannot parse.
+std::string CalcRangeImageHash(const std::filesystem::path& path);
+
 /// Parses a sidecar's text and its depth file's bytes (`depth_format`: "png" or "tiff"), for
 /// in-memory use and fuzzing. `source` names the sidecar in messages. Throws as LoadRangeImage.
 RangeImage ParseRangeImage(std::string_view sidecar_json, std::string_view depth_bytes, std::string_view depth_format,

@@ -185,6 +185,17 @@ ordered_json SubtaskToJson(const SubtaskResult& s) {
                    {"duration_s", m.duration_s}, {"turns", m.turns}, {"axis", Vec3(m.axis_W)}});
   }
   j["repetitive_motion"] = rep;
+  if (s.range) {
+    ordered_json poses = ordered_json::array();
+    for (const RangePose& p : s.range->poses) {
+      poses.push_back({{"frame", p.frame}, {"pose", WriteJsonExactPose(p.X_WO)}, {"initial_pose", WriteJsonExactPose(p.X_WO_initial)},
+                       {"refined", p.refined}, {"rms_m", Number(p.rms)}, {"points", p.points},
+                       {"penetration_m", Number(p.penetration)}});
+    }
+    j["range_analysis"] = {{"version", s.range->version}, {"poses", poses}};
+  } else {
+    j["range_analysis"] = nullptr;
+  }
   j["warnings"] = Strings(s.warnings);
   j["acceptance"] = AcceptanceToJson(s.acceptance);
   return j;
@@ -416,9 +427,12 @@ class Reader : public detail::JsonReader {
     g.adjustment_after = Num(adj, apath, "objective_after_m");
     return g;
   }
-  SubtaskResult ReadSubtask(const json& v, const std::string& path) const {
-    Keys(v, path, {"subtask", "grasp_frame", "ungrasp_frame", "input_digest", "grasped_object", "grasp", "label",
-                   "object_pose_grasp", "object_pose_release", "repetitive_motion", "warnings", "acceptance"});
+  // `version` 1 and 2 have no range analysis (docs/sessions.md "Versions").
+  SubtaskResult ReadSubtask(const json& v, const std::string& path, int version) const {
+    std::set<std::string> keys{"subtask", "grasp_frame", "ungrasp_frame", "input_digest", "grasped_object", "grasp", "label",
+                                  "object_pose_grasp", "object_pose_release", "repetitive_motion", "warnings", "acceptance"};
+    if (version >= 3) keys.insert("range_analysis");
+    Keys(v, path, keys);
     SubtaskResult s;
     s.subtask = Int(v, path, "subtask");
     s.grasp_frame = Int(v, path, "grasp_frame");
@@ -451,9 +465,31 @@ class Reader : public detail::JsonReader {
       m.axis_W = Vec(rep[i], p, "axis");
       s.repetitive_motion.push_back(m);
     }
+    if (version >= 3 && !Field(v, path, "range_analysis").is_null()) s.range = ReadRange(v.at("range_analysis"), JoinJsonPath(path, "range_analysis"));
     s.warnings = Strings(v, path, "warnings");
     s.acceptance = ReadAcceptance(Field(v, path, "acceptance"), JoinJsonPath(path, "acceptance"));
     return s;
+  }
+  RangeAnalysis ReadRange(const json& v, const std::string& path) const {
+    Keys(v, path, {"version", "poses"});
+    RangeAnalysis r;
+    r.version = Int(v, path, "version");
+    if (r.version != 1 && r.version != 2) ThrowJsonFieldError(source_, JoinJsonPath(path, "version"), "1 or 2", v.at("version"));
+    const json& poses = Array(v, path, "poses");
+    for (size_t i = 0; i < poses.size(); ++i) {
+      const std::string p = Item(path, "poses", i);
+      Keys(poses[i], p, {"frame", "pose", "initial_pose", "refined", "rms_m", "points", "penetration_m"});
+      RangePose q;
+      q.frame = Int(poses[i], p, "frame");
+      q.X_WO = ExactPose(poses[i], p, "pose");
+      q.X_WO_initial = ExactPose(poses[i], p, "initial_pose");
+      q.refined = Bool(poses[i], p, "refined");
+      q.rms = Num(poses[i], p, "rms_m");
+      q.points = Int(poses[i], p, "points");
+      q.penetration = Num(poses[i], p, "penetration_m");
+      r.poses.push_back(q);
+    }
+    return r;
   }
   // `version` 1 has no robots (docs/sessions.md "Versions").
   SessionResults ReadResults(const json& v, const std::string& path, int version) const {
@@ -477,7 +513,7 @@ class Reader : public detail::JsonReader {
     }
     r.segmentation_warnings = Strings(seg, spath, "warnings");
     const json& subs = Array(v, path, "subtasks");
-    for (size_t i = 0; i < subs.size(); ++i) r.subtasks.push_back(ReadSubtask(subs[i], Item(path, "subtasks", i)));
+    for (size_t i = 0; i < subs.size(); ++i) r.subtasks.push_back(ReadSubtask(subs[i], Item(path, "subtasks", i), version));
     if (version >= 2) {
       const json& robots = Array(v, path, "robots");
       for (size_t i = 0; i < robots.size(); ++i) {
@@ -518,7 +554,8 @@ Session ParseSessionJson(std::string_view text, const std::string& source) {
   const json& format = r.Field(root, "", "format");
   if (format != kSessionFormat) ThrowJsonFieldError(source, "format", std::string("\"") + kSessionFormat + "\"", format);
   // Versions (docs/sessions.md): 1 — no robots, migrated on reading (an empty robot list; its
-  // results digest stays valid, so a fresh version-1 session stays fresh); 2 — this one.
+  // results digest stays valid, so a fresh version-1 session stays fresh); 2 — no range analysis
+  // (migrated: none); 3 — this one.
   const json& version_json = r.Field(root, "", "version");
   const int version = version_json.is_number_integer() ? version_json.get<int>() : -1;
   if (version < 1 || version > kSessionFormatVersion) {

@@ -32,12 +32,7 @@ ordered_json Strings(const std::vector<std::string>& v) {
   return a;
 }
 
-// The rotation matrix itself (rows), so a pose reads back bit-identical (translation_json.h).
-ordered_json ExactPose(const Eigen::Isometry3d& X) {
-  ordered_json rows = ordered_json::array();
-  for (int r = 0; r < 3; ++r) rows.push_back(ordered_json::array({X.linear()(r, 0), X.linear()(r, 1), X.linear()(r, 2)}));
-  return {{"position", WriteJsonVector3(X.translation())}, {"rotation", rows}};
-}
+ordered_json ExactPose(const Eigen::Isometry3d& X) { return WriteJsonExactPose(X); }
 
 ordered_json GraspToJson(const MappedGrasp& g) {
   ordered_json o;
@@ -97,15 +92,6 @@ class Reader : public detail::JsonReader {
  public:
   using JsonReader::JsonReader;
 
-  Eigen::Isometry3d ExactPose(const json& obj, const std::string& path, const std::string& key) const {
-    const std::string p = JoinJsonPath(path, key);
-    const json& v = Field(obj, path, key);
-    Keys(v, p, {"position", "rotation"});
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() = ReadJsonRotationMatrix(Field(v, p, "rotation"), source_, JoinJsonPath(p, "rotation"));
-    X.translation() = Vec(v, p, "position");
-    return X;
-  }
   Eigen::VectorXd Values(const json& obj, const std::string& path, const std::string& key) const {
     const json& a = Array(obj, path, key);
     Eigen::VectorXd v(static_cast<Eigen::Index>(a.size()));

@@ -10,12 +10,17 @@
 #include "core/grasp_taxonomy.h"
 #include "core/hand_contacts.h"
 #include "core/hand_pose_adjustment.h"
+#include "core/localization.h"
+#include "core/object_motion.h"
+#include "core/object_tracking.h"
 #include "core/opposition_space.h"
 #include "core/repetitive_motion.h"
 #include "core/segmentation.h"
 #include "core/units.h"
 #include "core/virtual_finger.h"
 #include "io/content_hash.h"
+#include "io/model_reference.h"
+#include "io/range_image_io.h"
 #include "io/recording.h"
 #include "io/session_json.h"
 
@@ -192,8 +197,77 @@ GraspRecognition RecognizeGrasp(const PipelineInputs& in, const PipelineParams& 
   return g;
 }
 
+// Loads frame f's range image (the path LoadPipelineInputs resolved), naming the frame on error.
+RangeImage LoadFrameRangeImage(const PipelineInputs& in, int f) {
+  try {
+    RangeImage image = LoadRangeImage(in.range_images[static_cast<size_t>(f)]);
+    ValidateRangeImage(image, "frame " + std::to_string(f));
+    return image;
+  } catch (const InputError& e) {
+    throw InputError(in.recording_path.string() + ": frames[" + std::to_string(f) + "].range_image: " + e.what());
+  }
+}
+
+bool HasRangeImages(const PipelineInputs& in, int first, int last) {
+  if (in.range_images.empty() || first < 0 || last >= static_cast<int>(in.range_images.size())) return false;
+  for (int f = first; f <= last; ++f) {
+    if (in.range_images[static_cast<size_t>(f)].empty()) return false;
+  }
+  return true;
+}
+
+// Every object but `moved` that has a mesh, at its pose at frame g: the stationary objects of §6.5.2.
+std::vector<StationaryObject> StationaryObjectsAt(const PipelineInputs& in, int index, int g) {
+  std::vector<StationaryObject> out;
+  for (size_t i = 0; i < in.objects.size(); ++i) {
+    if (static_cast<int>(i) == index || in.objects[i].mesh.triangles.empty()) continue;
+    std::optional<Eigen::Isometry3d> X = FindTrackedPose(in.demo, g, in.demo.objects[i].id);
+    if (!X) X = in.demo.objects[i].X_WO_before;
+    if (X) out.push_back({in.demo.objects[i].id, in.objects[i].mesh, *X});
+  }
+  return out;
+}
+
+// Kang §6.5.2 Version 2: the object tracked through the manipulation, frame by frame, from the
+// hand's motion as the first approximation; the release pose is the last frame's.
+void TrackWithRangeImages(const PipelineInputs& in, int index, int g, int u, SubtaskResult* s) {
+  const ManipulationMotion motion = CalcManipulationMotion(CollectHandPoses(in.demo), in.profiles, s->subtask, g, u,
+                                                           s->object.id, *s->X_WO_grasp);
+  std::vector<RangeImage> images;
+  for (int f = g; f <= u; ++f) images.push_back(LoadFrameRangeImage(in, f));
+  const TrackingResult r = TrackObject(in.objects[static_cast<size_t>(index)].mesh, motion.X_WO, g, images,
+                                       StationaryObjectsAt(in, index, g));
+  RangeAnalysis range;
+  range.version = 2;
+  for (const TrackedFrame& t : r.frames) {
+    range.poses.push_back({t.frame, t.X_WO, t.X_WO_tracker, t.refined, t.rms, t.points, t.penetration});
+  }
+  for (const std::string& w : r.warnings) s->warnings.push_back("range tracking: " + w);
+  if (!range.poses.empty()) s->X_WO_release = range.poses.back().X_WO;
+  s->range = std::move(range);
+}
+
+// Kang §6.3.1 Version 1 (a 1-task): Pass 1 localises the object in the before image from the
+// elevation change, Pass 3 carries it by ΔT and refines it in the after image. Pass 2 (the hand
+// adjustment and the recognition) is the pipeline's own, from the pose Pass 1 found.
+void AnalyzeWithBeforeAfterImages(const PipelineInputs& in, int index, int g, int u, SubtaskResult* s) {
+  const int last = static_cast<int>(in.demo.frames.size()) - 1;
+  const RangeImage before = LoadFrameRangeImage(in, 0), after = LoadFrameRangeImage(in, last);
+  const TriangleMesh& mesh = in.objects[static_cast<size_t>(index)].mesh;
+  const Segmentation seg = MakeSegmentation(in.profiles, {g, u}, 0);
+  const Version1Result r = AnalyzeVersion1Task(in.demo, in.profiles, seg, s->object.id, mesh, before, after);
+  RangeAnalysis range;
+  range.version = 1;
+  range.poses.push_back({0, r.before.X_WO, MakeInitialPose(mesh, r.change.p_W_removed), true, r.before.rms, r.before.points, 0});
+  range.poses.push_back({last, r.after.X_WO, r.X_WO_after_gross, true, r.after.rms, r.after.points, 0});
+  for (const std::string& w : r.warnings) s->warnings.push_back("range analysis: " + w);
+  s->X_WO_grasp = r.before.X_WO;
+  s->X_WO_release = r.after.X_WO;
+  s->range = std::move(range);
+}
+
 SubtaskResult ComputeSubtask(const PipelineInputs& in, const PipelineParams& params, int subtask, int g, int u,
-                             const SubtaskOverride* ov) {
+                             const SubtaskOverride* ov, int num_subtasks) {
   SubtaskResult s;
   s.subtask = subtask;
   s.grasp_frame = g;
@@ -221,6 +295,18 @@ SubtaskResult ComputeSubtask(const PipelineInputs& in, const PipelineParams& par
   if (!s.X_WO_grasp) {
     s.warnings.push_back("object '" + s.object.id + "' has no pose at frame " + std::to_string(g));
     return s;
+  }
+  // The range images: every frame of the manipulation (Version 2), else the first and last frames of
+  // a 1-task (Version 1); other layouts are not analysed (docs/task-analysis.md "In the pipeline").
+  const int last = static_cast<int>(in.demo.frames.size()) - 1;
+  if (HasRangeImages(in, g, u)) {
+    TrackWithRangeImages(in, index, g, u, &s);
+  } else if (num_subtasks == 1 && HasRangeImages(in, 0, 0) && HasRangeImages(in, last, last)) {
+    AnalyzeWithBeforeAfterImages(in, index, g, u, &s);
+  } else if (std::any_of(in.range_images.begin(), in.range_images.end(), [](const auto& p) { return !p.empty(); })) {
+    s.warnings.push_back("range images not used: they cover neither every frame " + std::to_string(g) + "–" +
+                         std::to_string(u) + " of this manipulation (Version 2 tracking) nor, in a 1-task, the first "
+                         "and last frames (the Version 1 analysis)");
   }
   const int k = FindRecognitionFrame(in.profiles, g, u);
   std::optional<Eigen::Isometry3d> X_WO_k = FindTrackedPose(in.demo, k, s.object.id);
@@ -255,6 +341,23 @@ PipelineInputs LoadPipelineInputs(const std::filesystem::path& recording_path) {
   in.hand = HandModel::Make(in.demo.hand);
   in.profiles = CalcMotionProfiles(in.demo, in.hand);
   in.objects = LoadSceneObjects(in.demo, recording_path.parent_path());
+  // Range images (Kang §3.1–3.2): resolved by the session path rule, hashed with the recording.
+  std::string range_hashes;
+  const std::filesystem::path recording_dir = std::filesystem::absolute(recording_path).parent_path();
+  in.range_images.assign(in.demo.frames.size(), {});
+  for (size_t f = 0; f < in.demo.frames.size(); ++f) {
+    const std::optional<std::string>& ref = in.demo.frames[f].range_image;
+    if (!ref) continue;
+    const std::string field = "frames[" + std::to_string(f) + "].range_image";
+    const std::filesystem::path path = ResolveSessionPath(recording_dir, *ref, recording_path.string(), field);
+    in.range_images[f] = path;
+    try {
+      range_hashes.append("|").append(std::to_string(f)).append(":").append(CalcRangeImageHash(path));
+    } catch (const InputError& e) {
+      throw InputError(recording_path.string() + ": " + field + ": " + e.what());
+    }
+  }
+  if (!range_hashes.empty()) in.content_hash = CalcContentHash(in.content_hash + "|range" + range_hashes);
   for (const LoadedObject& o : in.objects) {
     if (o.mesh.triangles.empty()) {
       in.collision.push_back(nullptr);
@@ -342,7 +445,7 @@ SessionResults RunPipeline(const PipelineInputs& in, const SessionOverrides& ove
       s.subtask = subtask;
       if (report != nullptr) report->reused.push_back(subtask);
     } else {
-      s = ComputeSubtask(in, params, subtask, g, u, ov);
+      s = ComputeSubtask(in, params, subtask, g, u, ov, num_subtasks);
       s.input_digest = digest;
       if (previous != nullptr) {  // keep the operator's decision on this subtask; its digest says what it was on
         for (const SubtaskResult& p : previous->subtasks) {

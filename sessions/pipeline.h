@@ -1,7 +1,8 @@
 #pragma once
 // The analysis pipeline behind `pbd analyze` and every re-run (docs/sessions.md): recording →
 // motion profiles (§4.3) → segmentation (§4.4, or the operator's breakpoints) → per subtask: the
-// grasped object (§6.5.1), contacts at the grasp frame (§5.4.1, §6.3.1), contact web, virtual
+// grasped object (§6.5.1), its poses from the range images when the recording has them (§6.3.1
+// Version 1, §6.5.2 Version 2), contacts at the grasp frame (§5.4.1, §6.3.1), contact web, virtual
 // fingers, classification and oppositions (§5), the object's displacement (§6.3.2) → the label in
 // force (the override, else the recognised one).
 //
@@ -33,10 +34,16 @@ struct PipelineInputs {
   std::vector<LoadedObject> objects;  ///< one per demo.objects entry, same order
   /// Collision models of the objects with a mesh (nullptr for position-only objects).
   std::vector<std::shared_ptr<const CollisionObject>> collision;
+  /// Per frame, the range image the recording references (resolved inside the recording's folder
+  /// or the assets; empty: none). Loaded when the analysis needs it; their bytes are in content_hash.
+  std::vector<std::filesystem::path> range_images;
 };
 
 /// Loads a recording (any format of io/recording.h with default options), its object models, and
-/// computes the motion profiles. Throws InputError naming the file, field or frame.
+/// computes the motion profiles. `content_hash` is the recording file's hash, or — when it
+/// references range images — the hash of it and of every range image with its sidecar, so an
+/// edited range image makes a session stale. Throws InputError naming the file, field or frame
+/// (a range image that escapes the recording's folder or cannot be read).
 PipelineInputs LoadPipelineInputs(const std::filesystem::path& recording_path);
 
 /// Which subtasks a run recomputed and which it took from the previous results.

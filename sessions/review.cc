@@ -98,6 +98,38 @@ Eigen::Isometry3d AdjustedHandPose(const Eigen::Isometry3d& X_WH, const GraspRec
   return out;
 }
 
+std::string FormatRangeAnalysis(const RangeAnalysis& range) {
+  auto mm = [](double m) { return Fixed(1000 * m, 2) + " mm"; };
+  if (range.version == 1 && range.poses.size() == 2) {
+    const RangePose& before = range.poses[0];
+    const RangePose& after = range.poses[1];
+    return "Version 1 (Kang §6.3.1): localised before the task (frame " + std::to_string(before.frame) + ", " +
+           std::to_string(before.points) + " range points, RMS " + mm(before.rms) + "); after it carried by the hand to " +
+           mm((after.X_WO_initial.translation() - after.X_WO.translation()).norm()) + " from where the after image puts it (RMS " +
+           mm(after.rms) + ")";
+  }
+  double lo = std::numeric_limits<double>::infinity(), hi = 0, pen = 0, moved = 0;
+  int kept = 0;
+  for (const RangePose& p : range.poses) {
+    if (!p.refined) {
+      ++kept;
+      continue;
+    }
+    lo = std::min(lo, p.rms);
+    hi = std::max(hi, p.rms);
+    pen = std::max(pen, p.penetration);
+    moved = std::max(moved, (p.X_WO_initial.translation() - p.X_WO.translation()).norm());
+  }
+  std::string out = "Version 2 tracking (Kang §6.5.2): " + std::to_string(range.poses.size() - kept) + " of " +
+                    std::to_string(range.poses.size()) + " frames refined against their range images";
+  if (kept < static_cast<int>(range.poses.size())) {
+    out += " (RMS " + Fixed(1000 * lo, 2) + "–" + mm(hi) + ", at most " + mm(moved) + " from the tracker's estimate, deepest "
+           "penetration of a stationary object " + mm(pen) + ")";
+  }
+  if (kept > 0) out += "; " + std::to_string(kept) + " kept the tracker's pose (too few range points)";
+  return out;
+}
+
 render::Scene MakeContactWebScene(const Demonstration& demo, const SubtaskResult& subtask,
                                   const std::vector<LoadedObject>& objects) {
   render::Scene web;
@@ -183,6 +215,12 @@ Demonstration MakeDemonstrationWithObjectMotion(const Demonstration& demo, const
       for (; k < s.grasp_frame && k < n; ++k) pose[k] = current;
       const Eigen::Isometry3d X_HO = demo.frames[s.grasp_frame].X_WH.inverse() * *s.X_WO_grasp;
       for (; k <= s.ungrasp_frame && k < n; ++k) pose[k] = demo.frames[k].X_WH * X_HO;
+      // Version 2: the poses the range images gave (Kang §6.5.2) where they were found.
+      if (s.range && s.range->version == 2) {
+        for (const RangePose& p : s.range->poses) {
+          if (p.frame >= 0 && p.frame < n) pose[p.frame] = p.X_WO;
+        }
+      }
       current = s.X_WO_release ? s.X_WO_release : pose[std::min(s.ungrasp_frame, n - 1)];
     }
     for (; k < n; ++k) pose[k] = current;
@@ -458,6 +496,7 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
         hierarchy_image = tag + "_hierarchy.png";
       }
     }
+    if (s.range && !s.range->poses.empty()) sec.facts.push_back({"Range analysis", FormatRangeAnalysis(*s.range)});
     for (const RepetitiveMotionSummary& m : s.repetitive_motion) {
       sec.facts.push_back({"Repetitive motion", "frames " + std::to_string(m.first_frame) + "–" +
                                                     std::to_string(m.last_frame) + ": " + Fixed(m.turns, 1) +

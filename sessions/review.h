@@ -47,6 +47,11 @@ struct ReviewResult {
 ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const std::filesystem::path& out_dir,
                                const ReviewOptions& options);
 
+/// The report's one-line summary of a subtask's range analysis (docs/task-analysis.md "In the
+/// pipeline"): how many frames were refined, the fit RMS, how far the range data moved the first
+/// approximation, the deepest penetration of a stationary object.
+std::string FormatRangeAnalysis(const RangeAnalysis& range);
+
 /// The contact-web view of one subtask (Kang §5.4.1): the grasped object (untextured, light), the
 /// contact web of its recognition (sessions/contact_web_scene.h) and the hand — at the recognition
 /// frame, in its adjusted pose — as its bone axes, so the contacts are not hidden. Empty without a

@@ -170,6 +170,13 @@ check(robotFiles.length >= 11, `${robotFiles.length} robot files`);
 for (const f of robotFiles) validate('robot', f);
 // A rig file as `pbd calibrate` writes it (the rig fuzzer's seed, made by tests/app/stereo_cli_test.cc).
 validate('rig', path.join(root, 'tests', 'fuzz', 'corpus', 'rig_json_fuzz', 'rig.json'));
+// A session with a range analysis (Version 1: before/after images of a 1-task): its schema covers it.
+run('synth', 'ranged.json', '-n', '1', '--range-images', 'version1');
+validate('recording', path.join(scratch, 'ranged.json'));
+run('analyze', 'ranged.json', '-o', 'ranged.session.json', '--no-adjust');
+const ranged = validate('session', path.join(scratch, 'ranged.session.json'));
+check(ranged.results.subtasks[0].range_analysis !== null && ranged.results.subtasks[0].range_analysis.version === 1 &&
+  ranged.results.subtasks[0].range_analysis.poses.length === 2, 'the range analysis is in the session');
 
 // A feasible plan end to end: the bundled pick-and-place onto the PUMA 560 with the Utah/MIT hand,
 // the mapping and the plan kept in the session (its schema covers them), the accepted plan emitted.

@@ -110,7 +110,7 @@ TEST(SessionJsonTest, UnknownKeysAndBadValuesAreErrorsNamingTheField) {
   expect("\"revision\": 3", "\"revision\": 3, \"colour\": 1", "unknown key 'colour'");
   expect("\"grasp_label\": \"tripod\"", "\"grasp_label\": \"fist\"", "grasp label 'fist': expected one of cylindrical_power");
   expect("\"state\": \"accepted\"", "\"state\": \"maybe\"", "unknown acceptance state 'maybe'");
-  expect("\"version\": 2", "\"version\": 3", "field 'version': expected a session format version from 1 to 2");
+  expect("\"version\": 3", "\"version\": 4", "field 'version': expected a session format version from 1 to 3");
   expect("\"robots\": []", "\"robots\": [{\"arm\": \"puma560\", \"hand\": \"x\", \"arm_base\": null, \"mount\": \"\"}]",
          "field 'results.robots': expected one result per entry of 'robots' (1), got 0");
   expect("\"robots\": []", "\"robots\": [{\"arm\": \"puma560\", \"hand\": \"x\", \"arm_base\": null, \"mount\": \"elbow\"}]",
@@ -223,6 +223,67 @@ TEST(SessionJsonTest, RobotResultsThatDoNotFitAreErrorsNamingTheField) {
   expect("\"rotation\": [", "\"rotation\": [[2, 0, 0], ", "expected 3 rows of 3 numbers");
 }
 
+// Removes a subtask's `"range_analysis": null,` (and the whitespace after it) from a session's text.
+void EraseRangeAnalysisKey(std::string* text) {
+  const std::string key = "\"range_analysis\": null,";
+  const size_t at = text->find(key);
+  ASSERT_NE(at, std::string::npos);
+  const size_t next = text->find('"', at + key.size());
+  text->erase(at, next - at);
+}
+
+// Version 2 has no range analysis: read, migrated (none); the key itself is refused in a version 2 file.
+TEST(SessionJsonTest, VersionTwoIsReadAndMigrated) {
+  std::string text = WriteSessionJson(MakeSession());
+  const std::string with_key = text;
+  EraseRangeAnalysisKey(&text);
+  const std::string v3 = "\"version\": 3";
+  text.replace(text.find(v3), v3.size(), "\"version\": 2");
+  const Session s = ParseSessionJson(text, "v2.json");
+  EXPECT_EQ(s.version, 3);
+  EXPECT_FALSE(s.results.subtasks.at(0).range.has_value());
+  EXPECT_EQ(WriteSessionJson(s), WriteSessionJson(MakeSession()));
+  std::string v2_with_key = with_key;
+  v2_with_key.replace(v2_with_key.find(v3), v3.size(), "\"version\": 2");
+  try {
+    ParseSessionJson(v2_with_key, "v2.json");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("unknown key 'range_analysis'"));
+  }
+}
+
+// A subtask's range analysis (Version 2 tracking) reads back as written; bad values name the field.
+TEST(SessionJsonTest, RangeAnalysisRoundTripsAndBadValuesAreErrors) {
+  Session s = MakeSession();
+  RangeAnalysis range;
+  range.version = 2;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.4, 0.01, 0.02);
+  X.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Eigen::Isometry3d X0 = X;
+  X0.translation().x() += 0.004;
+  range.poses.push_back({8, X, X0, true, 0.00031, 412, 0.0});
+  range.poses.push_back({9, X, X0, false, 0.0, 12, 0.00002});
+  s.results.subtasks[0].range = range;
+  const std::string text = WriteSessionJson(s);
+  const Session back = ParseSessionJson(text, "s.json");
+  EXPECT_EQ(WriteSessionJson(back), text);
+  ASSERT_TRUE(back.results.subtasks[0].range.has_value());
+  const RangeAnalysis& r = *back.results.subtasks[0].range;
+  EXPECT_EQ(r.version, 2);
+  ASSERT_EQ(r.poses.size(), 2u);
+  EXPECT_EQ(r.poses[1].frame, 9);
+  EXPECT_FALSE(r.poses[1].refined);
+  EXPECT_EQ(r.poses[0].points, 412);
+  EXPECT_DOUBLE_EQ(r.poses[0].rms, 0.00031);
+  EXPECT_EQ(r.poses[0].X_WO_initial.matrix(), X0.matrix());  // exact poses: bit-identical
+  EXPECT_EQ(r.poses[0].X_WO.matrix(), X.matrix());
+  ExpectParseError(text, "\"version\": 2,\n", "\"version\": 5,\n", "range_analysis.version");
+  ExpectParseError(text, "\"refined\": false", "\"refined\": 0", "range_analysis.poses[1].refined");
+  ExpectParseError(text, "\"points\": 412", "\"points\": 412, \"colour\": 1", "unknown key 'colour'");
+}
+
 TEST(SessionJsonTest, VersionOneIsReadAndMigrated) {
   // A version-1 session: no robots anywhere.
   std::string text = WriteSessionJson(MakeSession());
@@ -233,10 +294,11 @@ TEST(SessionJsonTest, VersionOneIsReadAndMigrated) {
   };
   erase("  \"robots\": [],\n");
   erase(",\n    \"robots\": []");
-  const std::string v2 = "\"version\": 2";
-  text.replace(text.find(v2), v2.size(), "\"version\": 1");
+  EraseRangeAnalysisKey(&text);
+  const std::string v3 = "\"version\": 3";
+  text.replace(text.find(v3), v3.size(), "\"version\": 1");
   const Session s = ParseSessionJson(text, "old.json");
-  EXPECT_EQ(s.version, 2);  // written back as this version
+  EXPECT_EQ(s.version, 3);  // written back as this version
   EXPECT_TRUE(s.robots.empty());
   EXPECT_TRUE(s.results.robots.empty());
   EXPECT_EQ(s.results.digest, CalcContentHash("inputs"));  // kept: a fresh version-1 session stays fresh
