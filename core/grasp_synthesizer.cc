@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "core/error.h"
+#include "core/fingertip_grasp.h"
 #include "core/hand_contacts.h"
 #include "core/primitive_shapes.h"
 #include "core/units.h"
@@ -249,9 +250,71 @@ HandJoints CloseHandOnObject(const HandModel& model, const HandJoints& q, const 
   return Close(model, q, X_WO.inverse() * X_WH, object, close, params);
 }
 
+namespace {
+
+// The fingertip precision grasps (tripod, five-fingered prismatic) posed by core/fingertip_grasp.h:
+// each touching digit's tip on a point of the object's rim, every other part beyond the 1 cm
+// contact tolerance (§6.3.3), so the contact web counts one segment per finger (N0 = N1). Targets
+// at mid-thickness with horizontal normals; the hand above (+z_O).
+std::optional<SyntheticGrasp> MakeFingertipSyntheticGrasp(const HandModel& model, SyntheticGraspKind kind, const TriangleMesh& mesh,
+                                                          const CollisionObject& object, std::string* reason) {
+  const MeshBounds b = object.bounds();
+  const Eigen::Vector3d c = 0.5 * (b.min + b.max);
+  const Eigen::Vector3d half = 0.5 * b.size();
+  std::vector<FingertipTarget> targets;
+  HandJoints q_nominal = MakeClawPosture();
+  if (kind == SyntheticGraspKind::kTripod) {
+    // Thumb opposite the index and middle, 100° apart round the disc's rim.
+    const double r = half.x();
+    const double angles[3] = {DegToRad(180), DegToRad(50), DegToRad(-50)};
+    for (int digit = 0; digit < 3; ++digit) {
+      const Eigen::Vector3d n(std::cos(angles[digit]), std::sin(angles[digit]), 0.0);
+      targets.push_back({digit, c + r * n, n});
+    }
+    // The ring and little fingers curled out of the way.
+    for (int f : {2, 3}) {
+      q_nominal[kIndexMcp + 4 * f] = DegToRad(75);
+      q_nominal[kIndexPip + 4 * f] = DegToRad(95);
+    }
+    q_nominal[kIndexAbd] = DegToRad(8);
+  } else {
+    // The four fingers along the plate's +x edge, 1.6 cm apart (index at +y); the thumb on the −x
+    // edge opposite the index–middle gap.
+    const Eigen::Vector3d n_far = Eigen::Vector3d::UnitX(), n_near = -Eigen::Vector3d::UnitX();
+    for (int digit = 1; digit <= 4; ++digit) targets.push_back({digit, c + Eigen::Vector3d(half.x(), (2.5 - digit) * 0.016, 0), n_far});
+    targets.push_back({0, c + Eigen::Vector3d(-half.x(), 0.008, 0), n_near});
+  }
+  for (int f = 0; f < 4; ++f) q_nominal[kIndexDip + 4 * f] = EstimateDipFromPip(q_nominal[kIndexPip + 4 * f]);
+  FingertipGraspParams params;
+  params.tip_clearance = 0.003;
+  params.margin = 0.002;
+  params.max_evaluations = 1000;
+  params.reach_tolerance = 0.0015;
+  params.up_O = Eigen::Vector3d::UnitZ();
+  const FingertipGrasp f = SolveFingertipGrasp(model, object, targets, q_nominal, params);
+  if (!f.found) {
+    *reason = f.reason;
+    return std::nullopt;
+  }
+  SyntheticGrasp g;
+  g.kind = kind;
+  g.intended = IntendedGraspLabel(kind);
+  g.mesh = mesh;
+  g.q = f.q;
+  g.X_WH = f.X_OH;  // X_WO = identity
+  return g;
+}
+
+}  // namespace
+
 SyntheticGrasp MakeSyntheticGrasp(const HandModel& model, SyntheticGraspKind kind, const TriangleMesh& mesh,
                                   const GraspSynthesisParams& params) {
   const CollisionObject object = CollisionObject::Make(mesh, std::string("synthetic grasp object (") + Info(kind).name + ")");
+  if (kind == SyntheticGraspKind::kTripod || kind == SyntheticGraspKind::kPrismaticPrecision) {
+    std::string reason;
+    if (std::optional<SyntheticGrasp> g = MakeFingertipSyntheticGrasp(model, kind, mesh, object, &reason)) return *g;
+    throw InputError(std::string("synthetic grasp (") + Info(kind).name + "): no fingertip grasp found: " + reason);
+  }
   const Spec spec = MakeSpec(model, kind);
   SyntheticGrasp g;
   g.kind = kind;

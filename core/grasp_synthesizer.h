@@ -23,8 +23,8 @@ enum class SyntheticGraspKind {
   kCoalHammerType1,      ///< 1.47 cm cylinder, thumb off the object (coal_hammer_type1)
   kCoalHammerType2,      ///< 3.3 cm cylinder, thumb abducted on the object (coal_hammer_type2)
   kSphericalPower,       ///< 3.26 cm sphere, fingers spread (spherical_power)
-  kTripod,               ///< 2.4 cm disc, thumb + index + middle fingertips (tripod at a 5 mm tolerance; see docs)
-  kPrismaticPrecision,   ///< 3.0 × 16 cm plate, five fingertips (intended five-fingered prismatic; not yet achieved)
+  kTripod,               ///< 2.4 cm disc, thumb + index + middle fingertips on its rim (tripod; core/fingertip_grasp.h)
+  kPrismaticPrecision,   ///< 3.0 × 16 cm plate, five fingertips on its long edges (five-fingered prismatic; core/fingertip_grasp.h)
   kLateralPinch,         ///< thin plate between the thumb pad and the index's side (lateral_pinch)
 };
 

@@ -32,7 +32,8 @@ Recognised Recognise(const HandModel& model, const SyntheticGrasp& g) {
 // docs/grasp-recognition.md "Synthetic grasps": the others are listed there as not yet achieved).
 const SyntheticGraspKind kRecognisedKinds[] = {
     SyntheticGraspKind::kCylindricalPower, SyntheticGraspKind::kCoalHammerType1, SyntheticGraspKind::kCoalHammerType2,
-    SyntheticGraspKind::kSphericalPower, SyntheticGraspKind::kLateralPinch};
+    SyntheticGraspKind::kSphericalPower, SyntheticGraspKind::kTripod, SyntheticGraspKind::kPrismaticPrecision,
+    SyntheticGraspKind::kLateralPinch};
 
 TEST(GraspSynthesizerTest, GraspsAreRecognisedWithTheIntendedLabel) {
   const HandModel model = HandModel::Make({});
@@ -40,8 +41,15 @@ TEST(GraspSynthesizerTest, GraspsAreRecognisedWithTheIntendedLabel) {
     const SyntheticGrasp g = MakeSyntheticGrasp(model, kind);
     const Recognised r = Recognise(model, g);
     EXPECT_FALSE(r.contacts.penetrating) << SyntheticGraspKindName(kind);
-    EXPECT_EQ(r.web.volar, kind != SyntheticGraspKind::kLateralPinch) << SyntheticGraspKindName(kind);
-    EXPECT_EQ(r.classification.label.type, g.intended.type) << SyntheticGraspKindName(kind);
+    const bool power = kind != SyntheticGraspKind::kLateralPinch && kind != SyntheticGraspKind::kTripod &&
+                       kind != SyntheticGraspKind::kPrismaticPrecision;
+    EXPECT_EQ(r.web.volar, power) << SyntheticGraspKindName(kind);
+    if (!power && kind != SyntheticGraspKind::kLateralPinch) {
+      EXPECT_EQ(r.web.n0, r.web.n1) << SyntheticGraspKindName(kind);  // fingertips only
+    }
+    EXPECT_EQ(r.classification.label.type, g.intended.type) << SyntheticGraspKindName(kind) << ": " << r.mapping.best.notation
+                                                            << " N0 " << r.web.n0 << " N1 " << r.web.n1;
+    EXPECT_EQ(r.classification.label.n_fingers, g.intended.n_fingers) << SyntheticGraspKindName(kind);
   }
 }
 
@@ -57,25 +65,28 @@ TEST(GraspSynthesizerTest, ThumbDecidesTheCoalHammerTypes) {
   EXPECT_EQ(t2.mapping.best.notation, "{(0)(1)(2345)}");
 }
 
-TEST(GraspSynthesizerTest, TripodIsAFingertipGraspAtA5mmToleranceButCompositeAt1cm) {
-  // With this hand model a fingertip touching a 5 mm plate's rim leaves the middle segment's
-  // capsule ~0.8 cm away, inside §6.3.3's 1.0 cm tolerance: the grasp is then composite (N1 > N0),
-  // as the thesis found for its real five-fingered prismatic grasp. At 5 mm it is the tripod.
+// The fingertip grasps (core/fingertip_grasp.h): each touching digit by its distal segment only,
+// at §6.3.3's 1 cm tolerance — the tripod's thumb, index and middle on the disc's rim, the
+// prismatic grasp's five digits on the plate's long edges (Kang §8.5's {(1)(2345)}).
+TEST(GraspSynthesizerTest, FingertipGraspsTouchByTheDistalSegmentsOnly) {
   const HandModel model = HandModel::Make({});
-  const SyntheticGrasp g = MakeSyntheticGrasp(model, SyntheticGraspKind::kTripod);
-  const CollisionObject object = CollisionObject::Make(g.mesh, "disc");
-  HandContactParams fine;
-  fine.tolerance = 0.005;
-  const HandContacts c = CalcHandContacts(model, g.q, g.X_WH, object, g.X_WO, fine);
-  EXPECT_FALSE(c.penetrating);
-  const ContactWeb web = MakeContactWeb(c.contacts);
-  EXPECT_EQ(web.touching_fingers, (std::vector<int>{1, 2, 3}));
-  EXPECT_EQ(web.n1, 3);
-  const GraspClassification cls = ClassifyGrasp(web, CalcVirtualFingerMapping(web), c.thumb_abduction);
-  EXPECT_EQ(cls.label.type, GraspType::kTripod);
-  const Recognised coarse = Recognise(model, g);
-  EXPECT_GT(coarse.web.n1, coarse.web.n0);
-  EXPECT_FALSE(coarse.classification.fingertip);
+  const Recognised tripod = Recognise(model, MakeSyntheticGrasp(model, SyntheticGraspKind::kTripod));
+  EXPECT_FALSE(tripod.contacts.penetrating);
+  EXPECT_EQ(tripod.web.touching_fingers, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(tripod.web.contact_code, "001110");
+  EXPECT_EQ(tripod.web.n0, 3);
+  EXPECT_EQ(tripod.web.n1, 3);
+  EXPECT_TRUE(tripod.classification.fingertip);
+  EXPECT_EQ(tripod.classification.label.type, GraspType::kTripod);
+  const Recognised prismatic = Recognise(model, MakeSyntheticGrasp(model, SyntheticGraspKind::kPrismaticPrecision));
+  EXPECT_FALSE(prismatic.contacts.penetrating);
+  EXPECT_EQ(prismatic.web.contact_code, "111110");
+  EXPECT_EQ(prismatic.web.n0, 5);
+  EXPECT_EQ(prismatic.web.n1, 5);
+  EXPECT_EQ(prismatic.mapping.best.notation, "{(1)(2345)}");
+  EXPECT_EQ(prismatic.classification.label.type, GraspType::kPrismaticPrecision);
+  EXPECT_EQ(prismatic.classification.label.n_fingers, 5);
+  for (const ContactPoint& c : prismatic.contacts.contacts) EXPECT_EQ(c.segment, 2) << "finger " << c.finger;
 }
 
 TEST(GraspSynthesizerTest, LateralPinchTouchesOnlyWithThumbAndIndex) {
@@ -104,7 +115,9 @@ TEST(GraspSynthesizerTest, ClosedJointsStayWithinLimitsAndLinksTouch) {
     double nearest = 1.0;
     for (const HandPartProximity& p : c.parts) nearest = std::min(nearest, p.distance);
     EXPECT_GE(nearest, 0.0) << SyntheticGraspKindName(kind);
-    EXPECT_LT(nearest, 0.0015) << SyntheticGraspKindName(kind);  // something stopped on the object
+    // Something stopped on the object: a closing link at 1 mm, a fingertip grasp's tips 3 ± 1.5 mm off.
+    const bool fingertip = kind == SyntheticGraspKind::kTripod || kind == SyntheticGraspKind::kPrismaticPrecision;
+    EXPECT_LT(nearest, fingertip ? 0.0046 : 0.0015) << SyntheticGraspKindName(kind);
   }
 }
 

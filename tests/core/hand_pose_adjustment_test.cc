@@ -1,5 +1,7 @@
 #include "core/hand_pose_adjustment.h"
 
+#include <cstdio>
+
 #include <gtest/gtest.h>
 
 #include "core/contact_web.h"
@@ -36,10 +38,7 @@ GraspType Label(const HandModel& model, const HandJoints& q, const Eigen::Isomet
 
 TEST(HandPoseAdjustmentTest, InjectedOrientationErrorsUpTo10DegreesAreUndone) {
   const HandModel model = HandModel::Make({});
-    // (The coal-hammer grasps recover 6/8 each: their C_eff, 0.682 and 0.511, sit near the τ
-  // boundaries 0.599 and 0.498; docs/grasp-recognition.md.)
-  for (SyntheticGraspKind kind : {SyntheticGraspKind::kCylindricalPower, SyntheticGraspKind::kSphericalPower,
-                                  SyntheticGraspKind::kLateralPinch}) {
+  for (SyntheticGraspKind kind : AllSyntheticGraspKinds()) {
     const SyntheticGrasp g = MakeSyntheticGrasp(model, kind);
     const CollisionObject obj = CollisionObject::Make(g.mesh, "object");
     // The tracker sensor on the back of the hand (Kang §3: moved there from the wrist).
@@ -64,7 +63,18 @@ TEST(HandPoseAdjustmentTest, InjectedOrientationErrorsUpTo10DegreesAreUndone) {
         if (Label(model, g.q, a.X_WH, obj, g.X_WO) == g.intended.type) ++recovered;
       }
     }
-    EXPECT_EQ(recovered, trials) << SyntheticGraspKindName(kind);
+    std::printf("[ report   ] hand-pose adjustment, %s: label recovered after %d of %d injected errors\n",
+                SyntheticGraspKindName(kind), recovered, trials);
+    // Every one for the grasps whose recognition has margin; the coal-hammers' C_eff sit near the τ
+    // boundaries and the fingertip grasps' middle phalanges near the 1 cm tolerance (the adjustment
+    // restores the contacts, not their count): at least 6 of 8 (docs/grasp-recognition.md).
+    const bool exact = kind == SyntheticGraspKind::kCylindricalPower || kind == SyntheticGraspKind::kSphericalPower ||
+                       kind == SyntheticGraspKind::kLateralPinch;
+    if (exact) {
+      EXPECT_EQ(recovered, trials) << SyntheticGraspKindName(kind);
+    } else {
+      EXPECT_GE(recovered, 6) << SyntheticGraspKindName(kind);
+    }
   }
 }
 
