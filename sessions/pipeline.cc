@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <string>
 
 #include "core/contact_web.h"
@@ -27,6 +28,9 @@
 namespace pbd {
 namespace {
 
+// Where the earlier subtasks left the objects they moved (their release poses), by object id.
+using ObjectPlacements = std::map<std::string, Eigen::Isometry3d>;
+
 // The object's pose at `frame`: tracked at that frame, else (Version 1 recordings) its pose before
 // the task.
 std::optional<Eigen::Isometry3d> FindTrackedPose(const Demonstration& demo, int frame, const std::string& id) {
@@ -34,6 +38,15 @@ std::optional<Eigen::Isometry3d> FindTrackedPose(const Demonstration& demo, int 
     if (op.object_id == id) return op.X_WO;
   }
   return std::nullopt;
+}
+
+// An object's pose at frame g as the pipeline knows it: tracked at g, else where an earlier subtask
+// released it, else before the task.
+std::optional<Eigen::Isometry3d> FindPoseAt(const Demonstration& demo, int g, const DemoObject& object,
+                                            const ObjectPlacements& placed) {
+  if (std::optional<Eigen::Isometry3d> X = FindTrackedPose(demo, g, object.id)) return X;
+  if (const auto it = placed.find(object.id); it != placed.end()) return it->second;
+  return object.X_WO_before;
 }
 
 int FindObjectIndex(const Demonstration& demo, const std::string& id) {
@@ -64,21 +77,28 @@ std::vector<int> CheckedOverrideBreakpoints(const std::vector<int>& bps, int n) 
 }
 
 std::string SubtaskDigest(const std::string& recording_hash, const std::string& params_json, int g, int u,
-                          const std::optional<std::string>& object_override, const std::string& version) {
+                          const std::optional<std::string>& object_override, const std::string& version,
+                          const ObjectPlacements& placed) {
   std::string key = recording_hash + "|" + params_json + "|" + std::to_string(g) + "|" + std::to_string(u) + "|" +
                     (object_override ? "object=" + *object_override : "object=auto") + "|" + version;
+  // Where earlier subtasks left their objects (what this one finds them at when they are not tracked).
+  for (const auto& [id, X] : placed) {
+    key.append("|placed:").append(id);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 4; ++j) key.append(",").append(FormatNumber(X.matrix()(i, j)));
+    }
+  }
   return CalcContentHash(key);
 }
 
 // Kang §6.5.1: the object whose mesh is nearest the fingertip polygon centroid at the grasp frame.
-GraspedObjectResult FindGraspedObject(const PipelineInputs& in, int frame) {
+GraspedObjectResult FindGraspedObject(const PipelineInputs& in, int frame, const ObjectPlacements& placed) {
   GraspedObjectResult best;
   best.distance = std::numeric_limits<double>::infinity();
   const Eigen::Vector3d p_WC = in.profiles.p_WC[frame];
   for (size_t i = 0; i < in.objects.size(); ++i) {
     const std::string& id = in.demo.objects[i].id;
-    std::optional<Eigen::Isometry3d> X_WO = FindTrackedPose(in.demo, frame, id);
-    if (!X_WO) X_WO = in.demo.objects[i].X_WO_before;
+    const std::optional<Eigen::Isometry3d> X_WO = FindPoseAt(in.demo, frame, in.demo.objects[i], placed);
     if (!X_WO) continue;
     double d = 0;
     if (in.collision[i] != nullptr) {
@@ -96,14 +116,15 @@ GraspedObjectResult FindGraspedObject(const PipelineInputs& in, int frame) {
 }
 
 // The object pose at the subtask's grasp frame and at its release (ungrasp) frame: tracked when
-// the recording tracks it, else before the task at the grasp and, at the release, after the task
-// or — without an after pose — carried by the hand: ΔT = X_WH(u) X_WH(g)^-1 (Kang §6.3.2).
-void FindObjectPoses(const PipelineInputs& in, const std::string& id, int g, int u, SubtaskResult* out) {
+// the recording tracks it, else where an earlier subtask left it or before the task at the grasp
+// and, at the release, after the task or — without an after pose — carried by the hand:
+// ΔT = X_WH(u) X_WH(g)^-1 (Kang §6.3.2).
+void FindObjectPoses(const PipelineInputs& in, const std::string& id, int g, int u, const ObjectPlacements& placed,
+                     SubtaskResult* out) {
   const int index = FindObjectIndex(in.demo, id);
   if (index < 0) return;
   const DemoObject& object = in.demo.objects[index];
-  std::optional<Eigen::Isometry3d> at_g = FindTrackedPose(in.demo, g, id);
-  if (!at_g) at_g = object.X_WO_before;
+  const std::optional<Eigen::Isometry3d> at_g = FindPoseAt(in.demo, g, object, placed);
   if (!at_g) return;
   out->X_WO_grasp = at_g;
   std::optional<Eigen::Isometry3d> at_u = FindTrackedPose(in.demo, u, id);
@@ -217,26 +238,27 @@ bool HasRangeImages(const PipelineInputs& in, int first, int last) {
 }
 
 // Every object but `moved` that has a mesh, at its pose at frame g: the stationary objects of §6.5.2.
-std::vector<StationaryObject> StationaryObjectsAt(const PipelineInputs& in, int index, int g) {
+std::vector<StationaryObject> StationaryObjectsAt(const PipelineInputs& in, int index, int g, const ObjectPlacements& placed) {
   std::vector<StationaryObject> out;
   for (size_t i = 0; i < in.objects.size(); ++i) {
     if (static_cast<int>(i) == index || in.objects[i].mesh.triangles.empty()) continue;
-    std::optional<Eigen::Isometry3d> X = FindTrackedPose(in.demo, g, in.demo.objects[i].id);
-    if (!X) X = in.demo.objects[i].X_WO_before;
-    if (X) out.push_back({in.demo.objects[i].id, in.objects[i].mesh, *X});
+    if (const std::optional<Eigen::Isometry3d> X = FindPoseAt(in.demo, g, in.demo.objects[i], placed)) {
+      out.push_back({in.demo.objects[i].id, in.objects[i].mesh, *X});
+    }
   }
   return out;
 }
 
 // Kang §6.5.2 Version 2: the object tracked through the manipulation, frame by frame, from the
 // hand's motion as the first approximation; the release pose is the last frame's.
-void TrackWithRangeImages(const PipelineInputs& in, int index, int g, int u, SubtaskResult* s) {
+void TrackWithRangeImages(const PipelineInputs& in, int index, int g, int u, const ObjectPlacements& placed,
+                          SubtaskResult* s) {
   const ManipulationMotion motion = CalcManipulationMotion(CollectHandPoses(in.demo), in.profiles, s->subtask, g, u,
                                                            s->object.id, *s->X_WO_grasp);
   std::vector<RangeImage> images;
   for (int f = g; f <= u; ++f) images.push_back(LoadFrameRangeImage(in, f));
   const TrackingResult r = TrackObject(in.objects[static_cast<size_t>(index)].mesh, motion.X_WO, g, images,
-                                       StationaryObjectsAt(in, index, g));
+                                       StationaryObjectsAt(in, index, g, placed));
   RangeAnalysis range;
   range.version = 2;
   for (const TrackedFrame& t : r.frames) {
@@ -267,7 +289,7 @@ void AnalyzeWithBeforeAfterImages(const PipelineInputs& in, int index, int g, in
 }
 
 SubtaskResult ComputeSubtask(const PipelineInputs& in, const PipelineParams& params, int subtask, int g, int u,
-                             const SubtaskOverride* ov, int num_subtasks) {
+                             const SubtaskOverride* ov, int num_subtasks, const ObjectPlacements& placed) {
   SubtaskResult s;
   s.subtask = subtask;
   s.grasp_frame = g;
@@ -280,13 +302,13 @@ SubtaskResult ComputeSubtask(const PipelineInputs& in, const PipelineParams& par
     s.object.id = *ov->grasped_object;
     s.object.overridden = true;
   } else {
-    s.object = FindGraspedObject(in, g);
+    s.object = FindGraspedObject(in, g, placed);
   }
   if (s.object.id.empty()) {
     s.warnings.push_back("the recording has no object with a pose: no grasp recognised");
     return s;
   }
-  FindObjectPoses(in, s.object.id, g, u, &s);
+  FindObjectPoses(in, s.object.id, g, u, placed, &s);
   const int index = FindObjectIndex(in.demo, s.object.id);
   if (in.collision[index] == nullptr) {
     s.warnings.push_back("object '" + s.object.id + "' has no model (position only): no contacts computed");
@@ -300,7 +322,7 @@ SubtaskResult ComputeSubtask(const PipelineInputs& in, const PipelineParams& par
   // a 1-task (Version 1); other layouts are not analysed (docs/task-analysis.md "In the pipeline").
   const int last = static_cast<int>(in.demo.frames.size()) - 1;
   if (HasRangeImages(in, g, u)) {
-    TrackWithRangeImages(in, index, g, u, &s);
+    TrackWithRangeImages(in, index, g, u, placed, &s);
   } else if (num_subtasks == 1 && HasRangeImages(in, 0, 0) && HasRangeImages(in, last, last)) {
     AnalyzeWithBeforeAfterImages(in, index, g, u, &s);
   } else if (std::any_of(in.range_images.begin(), in.range_images.end(), [](const auto& p) { return !p.empty(); })) {
@@ -426,13 +448,14 @@ SessionResults RunPipeline(const PipelineInputs& in, const SessionOverrides& ove
     hints = MakeScrewSkillHints(in.demo, rep);
   }
   const std::string params_json = CanonicalParamsJson(params);
+  ObjectPlacements placed;
   for (int i = 0; i < num_subtasks; ++i) {
     const int subtask = i + 1;
     const int g = r.breakpoints[2 * i].frame;
     const int u = r.breakpoints[2 * i + 1].frame;
     const SubtaskOverride* ov = FindSubtaskOverride(overrides, subtask);
     const std::string digest = SubtaskDigest(in.content_hash, params_json, g, u,
-                                             ov != nullptr ? ov->grasped_object : std::nullopt, pbd_version);
+                                             ov != nullptr ? ov->grasped_object : std::nullopt, pbd_version, placed);
     const SubtaskResult* old = nullptr;
     if (previous != nullptr) {
       for (const SubtaskResult& p : previous->subtasks) {
@@ -445,7 +468,7 @@ SessionResults RunPipeline(const PipelineInputs& in, const SessionOverrides& ove
       s.subtask = subtask;
       if (report != nullptr) report->reused.push_back(subtask);
     } else {
-      s = ComputeSubtask(in, params, subtask, g, u, ov, num_subtasks);
+      s = ComputeSubtask(in, params, subtask, g, u, ov, num_subtasks, placed);
       s.input_digest = digest;
       if (previous != nullptr) {  // keep the operator's decision on this subtask; its digest says what it was on
         for (const SubtaskResult& p : previous->subtasks) {
@@ -455,6 +478,7 @@ SessionResults RunPipeline(const PipelineInputs& in, const SessionOverrides& ove
       if (report != nullptr) report->recomputed.push_back(subtask);
     }
     ApplyLabel(&s, ov);
+    if (!s.object.id.empty() && s.X_WO_release) placed[s.object.id] = *s.X_WO_release;
     s.repetitive_motion.clear();
     for (const ScrewSkillHint& h : hints) {
       if (h.subtask != subtask) continue;

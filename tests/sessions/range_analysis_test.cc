@@ -11,6 +11,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "core/mesh.h"
@@ -95,6 +96,58 @@ TEST(RangeAnalysisTest, Version2TracksEveryFrameOfTheChapter8Manipulations) {
   // The report says what the range data did.
   EXPECT_THAT(FormatRangeAnalysis(*r.subtasks[1].range),
               HasSubstr("Version 2 tracking (Kang §6.5.2): 15 of 15 frames refined against their range images"));
+}
+
+// An object an earlier subtask moved is, for a later one, where that subtask left it when the
+// recording does not track it there: the Chapter 8 receptacle's poses removed from every frame after
+// its grasp, the peg's insertion still tracks against the receptacle where subtask 1 put it.
+TEST(RangeAnalysisTest, ObjectsMovedByEarlierSubtasksAreWhereTheyWereLeft) {
+  const std::filesystem::path dir = testing::MakeTempDir("range_placed");
+  SynthOptions options;
+  options.scenario = "chapter8_peg_insertion";
+  options.range_images = "version2";
+  RunSynth(options, dir / "c8.json");
+  const SynthesizedTask truth = MakeTaskDemonstration(MakeScenarioParams("chapter8_peg_insertion"));
+  nlohmann::json rec = nlohmann::json::parse(testing::ReadFile(dir / "c8.json"));
+  const int g1 = truth.truth.subtasks[0].grasp_frame;
+  for (std::size_t f = static_cast<std::size_t>(g1); f < rec["frames"].size(); ++f) {
+    nlohmann::json& objects = rec["frames"][f]["objects"];
+    nlohmann::json kept = nlohmann::json::array();
+    for (const nlohmann::json& o : objects) {
+      if (o["id"] != "receptacle") kept.push_back(o);
+    }
+    objects = kept;
+  }
+  testing::WriteFile(dir / "untracked.json", rec.dump());
+  const PipelineInputs in = LoadPipelineInputs(dir / "untracked.json");
+  const SessionResults r = RunPipeline(in, {}, FastParams(), PbdVersion());
+  ASSERT_EQ(r.subtasks.size(), 2u);
+  ASSERT_TRUE(r.subtasks[0].X_WO_release.has_value());
+  const SubtaskResult& peg = r.subtasks[1];
+  EXPECT_EQ(peg.object.id, "peg");
+  ASSERT_TRUE(peg.range.has_value());
+  double worst = 0, deepest = 0;
+  for (const RangePose& p : peg.range->poses) {
+    for (const ObjectPose& op : truth.demo.frames.at(static_cast<size_t>(p.frame)).objects) {
+      if (op.object_id == "peg") worst = std::max(worst, AxisError(MeshOf(in, "peg"), p.X_WO, op.X_WO));
+    }
+    deepest = std::max(deepest, p.penetration);
+  }
+  std::printf("[ report   ] peg tracked with the receptacle where subtask 1 left it: worst %.2f mm, deepest penetration %.3f mm\n",
+              1e3 * worst, 1e3 * deepest);
+  EXPECT_LT(worst, 0.005);
+  EXPECT_LT(deepest, 0.0005);
+  // The receptacle's release pose is what the peg's insertion found it at: the digest of subtask 2
+  // depends on it, so a change to subtask 1 cannot leave subtask 2 reused.
+  PipelineRunReport same;
+  RunPipeline(in, {}, FastParams(), PbdVersion(), &r, &same);
+  EXPECT_EQ(same.reused, (std::vector<int>{1, 2}));
+  SessionResults moved = r;  // as if subtask 1 had put the receptacle 1 cm further along x
+  moved.subtasks[0].X_WO_release->translation().x() += 0.01;
+  PipelineRunReport report;
+  RunPipeline(in, {}, FastParams(), PbdVersion(), &moved, &report);
+  EXPECT_EQ(report.reused, std::vector<int>{1});
+  EXPECT_EQ(report.recomputed, std::vector<int>{2});
 }
 
 // Acceptance (issue 6): Version 1 pick-and-place from light-stripe images before and after the task
@@ -186,38 +239,37 @@ TEST(RangeAnalysisTest, BadRangeImagesAreClearErrorsOrWarnings) {
   EXPECT_THAT(error_of(with("c8_range/frame_0003.json", "../outside.json")), HasSubstr("outside"));
   // A sidecar whose size does not match its depth file, at a frame the tracking reads (one outside
   // every manipulation is hashed, not decoded).
-  std::string sidecar = testing::ReadFile(dir / "c8_range/frame_0040.json");
+  std::string sidecar = testing::ReadFile(dir / "c8_range/frame_0012.json");
   sidecar.replace(sidecar.find("\"width\": 320"), 12, "\"width\": 640");
   testing::WriteFile(dir / "c8_range/bad_size.json", sidecar);
-  EXPECT_THAT(error_of(with("c8_range/frame_0040.json", "c8_range/bad_size.json")),
-              HasSubstr("frames[40].range_image: " + (dir / "c8_range/bad_size.json").string() + ": depth 'frame_0040.png': expected 640x240"));
-  // An image with no valid pixel inside the peg's manipulation: that frame keeps the tracker's pose.
+  EXPECT_THAT(error_of(with("c8_range/frame_0012.json", "c8_range/bad_size.json")),
+              HasSubstr("frames[12].range_image: " + (dir / "c8_range/bad_size.json").string() + ": depth 'frame_0012.png': expected 640x240"));
+  // In one run: range images at some frames of the receptacle's manipulation only (not used, said
+  // so), and an image with no valid pixel inside the peg's (that frame keeps the tracker's pose).
   RangeImage empty = LoadRangeImage(dir / "c8_range/frame_0040.json");
   std::fill(empty.depth.begin(), empty.depth.end(), std::nanf(""));
   SaveRangeImage(empty, dir / "c8_range/empty.json");
-  const SessionResults r = RunPipeline(LoadPipelineInputs(with("c8_range/frame_0040.json", "c8_range/empty.json")), {},
-                                       FastParams(), PbdVersion());
+  std::string edited = text;
+  for (int f = 10; f < 20; ++f) {
+    char ref[64];
+    std::snprintf(ref, sizeof(ref), ", \"range_image\": \"c8_range/frame_%04d.json\"", f);
+    const size_t at = edited.find(ref);
+    ASSERT_NE(at, std::string::npos) << ref;
+    edited.erase(at, std::strlen(ref));
+  }
+  const std::string frame40 = "c8_range/frame_0040.json";
+  edited.replace(edited.find(frame40), frame40.size(), "c8_range/empty.json");
+  testing::WriteFile(dir / "sparse.json", edited);
+  const SessionResults r = RunPipeline(LoadPipelineInputs(dir / "sparse.json"), {}, FastParams(), PbdVersion());
   ASSERT_EQ(r.subtasks.size(), 2u);
+  EXPECT_FALSE(r.subtasks[0].range.has_value());
+  EXPECT_THAT(::testing::PrintToString(r.subtasks[0].warnings), HasSubstr("range images not used"));
   const SubtaskResult& peg = r.subtasks[1];
   ASSERT_TRUE(peg.range.has_value());
   int kept = 0;
   for (const RangePose& p : peg.range->poses) kept += p.refined ? 0 : 1;
   EXPECT_EQ(kept, 1);
   EXPECT_THAT(::testing::PrintToString(peg.warnings), HasSubstr("range tracking: "));
-  // Range images at some frames only: not used, said so.
-  std::string sparse = text;
-  for (int f = 10; f < 20; ++f) {
-    char ref[64];
-    std::snprintf(ref, sizeof(ref), ", \"range_image\": \"c8_range/frame_%04d.json\"", f);
-    const size_t at = sparse.find(ref);
-    ASSERT_NE(at, std::string::npos) << ref;
-    sparse.erase(at, std::strlen(ref));
-  }
-  testing::WriteFile(dir / "sparse.json", sparse);
-  const SessionResults s = RunPipeline(LoadPipelineInputs(dir / "sparse.json"), {}, FastParams(), PbdVersion());
-  EXPECT_FALSE(s.subtasks[0].range.has_value());
-  EXPECT_THAT(::testing::PrintToString(s.subtasks[0].warnings), HasSubstr("range images not used"));
-  EXPECT_TRUE(s.subtasks[1].range.has_value());
 }
 
 }  // namespace
