@@ -166,8 +166,9 @@ struct SubtaskResult {
   int subtask = 1;         ///< 1-based
   int grasp_frame = 0;     ///< g_i
   int ungrasp_frame = 0;   ///< u_i
-  /// Digest of this subtask's inputs (recording, its breakpoints, its overrides, parameters): a
-  /// re-run reuses the stored result when it is unchanged (docs/sessions.md "Re-running").
+  /// Digest of this subtask's inputs (recording with its range images, its breakpoints, its
+  /// overrides, parameters, where earlier subtasks released their objects): a re-run reuses the
+  /// stored result when it is unchanged (docs/sessions.md "Re-running").
   std::string input_digest;
   GraspedObjectResult object;
   std::optional<GraspRecognition> grasp;   ///< absent when no object was in reach
