@@ -26,13 +26,16 @@ struct Scene {
   Eigen::Isometry3d X_WH_perturbed;
 };
 
-Scene MakeScene(const pbd::TriangleMesh& mesh, bool synthesize_on_mesh) {
+// The synthetic grasp of `kind` (on `mesh`, or on the kind's own object), its orientation off by
+// `degrees` about `axis` (W) about the sensor point on the back of the hand.
+Scene MakeScene(const pbd::TriangleMesh& mesh, bool synthesize_on_mesh,
+                pbd::SyntheticGraspKind kind = pbd::SyntheticGraspKind::kCylindricalPower, double degrees = 8,
+                const Eigen::Vector3d& axis = Eigen::Vector3d(0, 1, 1).normalized()) {
   Scene s;
-  s.grasp = synthesize_on_mesh ? pbd::MakeSyntheticGrasp(s.model, pbd::SyntheticGraspKind::kCylindricalPower, mesh)
-                               : pbd::MakeSyntheticGrasp(s.model, pbd::SyntheticGraspKind::kCylindricalPower);
+  s.grasp = synthesize_on_mesh ? pbd::MakeSyntheticGrasp(s.model, kind, mesh) : pbd::MakeSyntheticGrasp(s.model, kind);
   s.object = std::make_unique<pbd::CollisionObject>(pbd::CollisionObject::Make(mesh, "bench mesh"));
   s.p_W_sensor = s.grasp.X_WH * Eigen::Vector3d(0.06, 0, 0.02);
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(pbd::DegToRad(8), Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(pbd::DegToRad(degrees), axis).toRotationMatrix();
   s.X_WH_perturbed = s.grasp.X_WH;
   s.X_WH_perturbed.linear() = R * s.grasp.X_WH.linear();
   s.X_WH_perturbed.translation() = s.p_W_sensor + R * (s.grasp.X_WH.translation() - s.p_W_sensor);
@@ -111,6 +114,15 @@ BENCHMARK(BM_HandContacts_Cylinder20k)->Unit(benchmark::kMicrosecond);
 
 void BM_AdjustHandPose_Cylinder20k(benchmark::State& state) { RunAdjustment(state, Cylinder20k()); }
 BENCHMARK(BM_AdjustHandPose_Cylinder20k)->Unit(benchmark::kMillisecond);
+
+// The worst case: every orientation interpenetrates (the type 2 coal-hammer wrapped round its
+// cylinder, 10° about x_W), so all 4,161 are tested, then the penalised pass runs.
+void BM_AdjustHandPose_AllOrientationsPenetrate(benchmark::State& state) {
+  static Scene s = MakeScene(pbd::MakeSyntheticGraspObject(pbd::SyntheticGraspKind::kCoalHammerType2), false,
+                             pbd::SyntheticGraspKind::kCoalHammerType2, 10, Eigen::Vector3d::UnitX());
+  RunAdjustment(state, s);
+}
+BENCHMARK(BM_AdjustHandPose_AllOrientationsPenetrate)->Unit(benchmark::kMillisecond);
 
 void BM_HandContacts_SoupCan(benchmark::State& state) {
   if (SoupCan() == nullptr) {

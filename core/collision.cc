@@ -239,6 +239,30 @@ Eigen::Vector3d NormalAt(const TriangleMesh& mesh, const std::vector<Eigen::Vect
   return s.norm() > 0.5 ? Eigen::Vector3d(s.normalized()) : fn;
 }
 
+// The contact normal at p_OQ, the object point nearest the query point p_OS outside the object:
+// NormalAt inside a triangle; on an edge or vertex of the mesh the common normal
+// (p_OS − p_OQ)/|p_OS − p_OQ|. At a crease (a cylinder's rim, a box's edge) the shading normal
+// would depend on which of the triangles meeting there the search found (90° apart on a rim);
+// the common normal lies in the crease's normal cone and turns continuously from one face's
+// normal to the other's as the query passes over it. Where the mesh is smooth the two differ by
+// at most half the angle between neighbouring faces (docs/grasp-recognition.md "Contact normals").
+Eigen::Vector3d ContactNormalAt(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& face_normals, int t,
+                                const Eigen::Vector3d& p_OQ, const Eigen::Vector3d& p_OS) {
+  const Eigen::Vector3d d = p_OS - p_OQ;
+  const double len = d.norm();
+  if (!(len > 1e-9)) return NormalAt(mesh, face_normals, t, p_OQ);
+  const Eigen::Vector3i& f = mesh.triangles[static_cast<size_t>(t)];
+  const Eigen::Vector3d a = mesh.vertices[f[0]], b = mesh.vertices[f[1]], c = mesh.vertices[f[2]];
+  const Eigen::Vector3d nf = (b - a).cross(c - a);
+  const double area2 = nf.squaredNorm();
+  if (area2 <= 0) return d / len;
+  const double wa = nf.dot((b - p_OQ).cross(c - p_OQ)) / area2;
+  const double wb = nf.dot((c - p_OQ).cross(a - p_OQ)) / area2;
+  const double wc = 1.0 - wa - wb;
+  constexpr double kOnBoundary = 1e-6;  // barycentric
+  return std::min({wa, wb, wc}) <= kOnBoundary ? Eigen::Vector3d(d / len) : NormalAt(mesh, face_normals, t, p_OQ);
+}
+
 SurfaceDistance Query(const CollisionObject::Impl& impl, const fcl::CollisionGeometryd& shape, const Transform& tf) {
   const Transform identity = Transform::Identity();
   fcl::DistanceRequestd request;
@@ -251,7 +275,7 @@ SurfaceDistance Query(const CollisionObject::Impl& impl, const fcl::CollisionGeo
     out.p_OQ = result.nearest_points[0];
     out.p_OS = result.nearest_points[1];
     out.triangle = static_cast<int>(result.b1);
-    out.n_O = NormalAt(impl.mesh, impl.face_normals, out.triangle, out.p_OQ);
+    out.n_O = ContactNormalAt(impl.mesh, impl.face_normals, out.triangle, out.p_OQ, out.p_OS);
     // (Wholly inside a closed object: decided by the callers, FCL's p_OS being unreliable.)
     return out;
   }
@@ -390,6 +414,7 @@ SurfaceDistance CollisionObject::CalcCapsuleDistance(const Eigen::Vector3d& p_OA
   const Eigen::Vector3d dir = (best_q - best_s) / d;
   out.p_OS = best_s + std::min(radius, d) * dir;
   const bool inside = (best_s - best_q).dot(m.face_normals[static_cast<size_t>(best_t)]) < 0;
+  if (!inside) out.n_O = ContactNormalAt(m.mesh, m.face_normals, best_t, best_q, best_s);
   out.penetrating = inside || d < radius;
   out.distance = inside ? -(d + radius) : d - radius;
   return out;
@@ -453,6 +478,7 @@ SurfaceDistance CollisionObject::CalcPointDistance(const Eigen::Vector3d& p_OP, 
   const double d = std::sqrt(best);
   // Inside a closed object: the point is behind the nearest triangle (Kang §6.3.1: interpenetration).
   const bool inside = (p_OP - best_q).dot(m.face_normals[static_cast<size_t>(best_t)]) < 0;
+  if (!inside) out.n_O = ContactNormalAt(m.mesh, m.face_normals, best_t, best_q, p_OP);
   out.penetrating = inside;
   out.distance = inside ? -d : d;
   return out;

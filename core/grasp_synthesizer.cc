@@ -165,19 +165,22 @@ Spec MakeSpec(const HandModel& model, SyntheticGraspKind kind) {
         s.preshape[kThumbCmcFlex] = DegToRad(30);
         s.preshape[kThumbCmcAbd] = DegToRad(15);
       } else if (kind == SyntheticGraspKind::kCoalHammerType2) {
-        // The thumb abducted 45° and the hand at the cylinder's top end (the index's radial edge
-        // 2 cm beyond it), where the abducted thumb reaches the object instead of entering it.
-        s.preshape[kThumbCmcFlex] = DegToRad(-10);
-        s.preshape[kThumbCmcAbd] = DegToRad(45);
-        s.top_beyond_index = -0.02;
+        // Kang §5.8: the thumb "placed at an angle to the cylindrical object axis" and touching
+        // it. The thick cylinder across the distal palm (4 cm distal of the palm's effective
+        // point, mid-length), the thumb abducted 60°: it rises proximal of the cylinder and
+        // closes round it.
+        s.preshape[kThumbCmcFlex] = 0.0;
+        s.preshape[kThumbCmcAbd] = DegToRad(60);
+        s.p_HT = rest.p_HP + Eigen::Vector3d(0.04, 0, 0);
       } else if (kind == SyntheticGraspKind::kCoalHammerType1) {
         s.top_beyond_index = 0.01;
         // The thumb extended radially in the palm plane, not closed; the thin cylinder across the
-        // distal palm (4 cm distal of the palm's effective point), clear of the thumb.
+        // distal palm (3.5 cm distal of the palm's effective point: every middle phalanx 5-9 mm
+        // off it, inside the 1 cm tolerance with margin), clear of the thumb.
         s.preshape[kThumbCmcFlex] = DegToRad(-20);
         s.preshape[kThumbCmcAbd] = 0.0;
         s.close[0] = false;
-        s.p_HT = rest.p_HP + Eigen::Vector3d(0.04, 0, 0);
+        s.p_HT = rest.p_HP + Eigen::Vector3d(0.035, 0, 0);
       } else {
         s.preshape = Flexed(DegToRad(5), DegToRad(5), DegToRad(15), DegToRad(12), DegToRad(20));
         s.preshape[kThumbCmcFlex] = DegToRad(10);

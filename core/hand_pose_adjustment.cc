@@ -67,6 +67,40 @@ bool Penetrates(const CollisionObject& object, const std::vector<PartGeometry>& 
   return false;
 }
 
+// How deep the hand parts reach into the object at X_OH, on the approximate signed-distance grid:
+// per capsule its axis samples' radius − distance, per palm piece its vertices' and centroid's
+// −distance (≥ 0 each). Returns the sum over the parts of each part's deepest value; *deepest:
+// the largest. 0 for a pose clear of the object (to the grid's accuracy).
+double ApproxPenetration(const CollisionObject& object, const std::vector<PartGeometry>& parts,
+                         const Eigen::Isometry3d& X_OH, double* deepest) {
+  double sum = 0;
+  *deepest = 0;
+  for (const PartGeometry& g : parts) {
+    double depth = 0;
+    if (g.capsule) {
+      const Eigen::Vector3d a = X_OH * g.a_H, b = X_OH * g.b_H;
+      const double length = (b - a).norm();
+      if (object.CalcBoundsDistance(0.5 * (a + b)) > 0.5 * length + g.radius) continue;
+      const int samples = 1 + static_cast<int>(std::ceil(length / (0.5 * g.radius)));
+      for (int i = 0; i <= samples; ++i) {
+        const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(i) / samples);
+        depth = std::max(depth, g.radius - object.CalcApproxSignedDistance(p));
+      }
+    } else {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const Eigen::Vector3d& v : g.p_HV) {
+        const Eigen::Vector3d p = X_OH * v;
+        c += p;
+        depth = std::max(depth, -object.CalcApproxSignedDistance(p));
+      }
+      depth = std::max(depth, -object.CalcApproxSignedDistance(c / static_cast<double>(g.p_HV.size())));
+    }
+    sum += depth;
+    *deepest = std::max(*deepest, depth);
+  }
+  return sum;
+}
+
 }  // namespace
 
 const std::vector<Eigen::Vector3d>& IcosahedronAxes() {
@@ -213,20 +247,42 @@ HandPoseAdjustment AdjustHandPose(const HandModel& model, const HandJoints& q, c
     if (x.step != y.step) return x.step < y.step;
     return x.axis < y.axis;
   });
-  for (const Candidate& c : candidates) {
-    const Eigen::Matrix3d R = c.step == 0 ? Eigen::Matrix3d::Identity()
-                                          : Eigen::AngleAxisd(c.step * params.angle_step, axes[c.axis]).toRotationMatrix();
-    const Eigen::Isometry3d X = rotated(R);
-    ++out.collision_checks;
-    if (c.step == 0 ? out.penetrating_before : Penetrates(object, parts, X_OW * X, &scratch, &first_part)) continue;
-    out.found = true;
-    out.X_WH = X;
+  const auto rotation = [&](const Candidate& c) -> Eigen::Matrix3d {
+    return c.step == 0 ? Eigen::Matrix3d::Identity()
+                       : Eigen::Matrix3d(Eigen::AngleAxisd(c.step * params.angle_step, axes[c.axis]).toRotationMatrix());
+  };
+  const auto take = [&](const Candidate& c) {
+    out.X_WH = rotated(rotation(c));
     out.angle = c.step * params.angle_step;
     out.axis_W = c.step == 0 ? Eigen::Vector3d::UnitZ() : axes[c.axis];
     out.objective_after = c.objective;
+  };
+  for (const Candidate& c : candidates) {
+    const Eigen::Isometry3d X = rotated(rotation(c));
+    ++out.collision_checks;
+    if (c.step == 0 ? out.penetrating_before : Penetrates(object, parts, X_OW * X, &scratch, &first_part)) continue;
+    out.found = true;
+    take(c);
     return out;
   }
-  out.objective_after = out.objective_before;
+  // Every orientation interpenetrates (a hand wrapped round the object, where the 1.15° grid
+  // misses the narrow band of free orientations): the one minimising the objective plus
+  // kPenetrationWeight × the parts' summed penetration depth on the signed-distance grid (ties:
+  // the objective's order) — a penalty on interpenetration instead of its exclusion.
+  constexpr double kPenetrationWeight = 3.0;
+  double best_sum = std::numeric_limits<double>::infinity();
+  const Candidate* best = nullptr;
+  for (const Candidate& c : candidates) {
+    double deepest = 0;
+    const double sum = c.objective + kPenetrationWeight * ApproxPenetration(object, parts, X_OW * rotated(rotation(c)), &deepest);
+    if (c.step == 0) out.penetration_before = deepest;
+    if (sum < best_sum) {
+      best_sum = sum;
+      best = &c;
+      out.penetration_after = deepest;
+    }
+  }
+  take(*best);
   return out;
 }
 

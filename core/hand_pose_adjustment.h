@@ -37,7 +37,10 @@ struct HandPoseAdjustmentParams {
 };
 
 struct HandPoseAdjustment {
-  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();  ///< adjusted hand pose (input when !found)
+  /// The adjusted hand pose: the best orientation without interpenetration; when every
+  /// orientation interpenetrates (!found), the one minimising the objective plus 3 × the parts'
+  /// summed penetration depth (docs/grasp-recognition.md "Hand-pose adjustment").
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
   /// The rotation applied about the sensor point, in W: X_WH = [R(axis, angle) about p_W_sensor] · X_WH_in.
   Eigen::Vector3d axis_W = Eigen::Vector3d::UnitZ();
   double angle = 0.0;  ///< rad; 0 when the input pose is kept
@@ -46,6 +49,10 @@ struct HandPoseAdjustment {
   double objective_after = 0.0;
   bool penetrating_before = false;  ///< did the input pose interpenetrate?
   bool found = false;               ///< a non-penetrating orientation was found
+  /// When !found: the deepest part's penetration (m, on the signed-distance grid) at the input
+  /// and at the returned pose; 0 otherwise.
+  double penetration_before = 0.0;
+  double penetration_after = 0.0;
   int orientations_evaluated = 0;   ///< objective evaluations (the input pose included)
   int collision_checks = 0;         ///< orientations tested for interpenetration
   int contact_points = 0;           ///< hand contact points in the objective
@@ -57,7 +64,8 @@ const std::vector<Eigen::Vector3d>& IcosahedronAxes();
 
 /// Kang §6.3.1 Pass 2: reorients the hand (joints q, rad; pose X_WH) about p_W_sensor (the tracker
 /// sensor, W, m) against the object at X_WO. Orientations are ordered by objective (ties: smaller
-/// angle, then axis order) and the first without interpenetration wins; the objective is
+/// angle, then axis order) and the first without interpenetration wins (none: interpenetration
+/// penalised instead, found = false); the objective is
 /// evaluated for every orientation (on CollisionObject::CalcApproxSignedDistance's grid, built
 /// on the object's first adjustment) and the costlier interpenetration test only in that order.
 /// X_WO is the object's pose (W); the result's X_WH is in W.

@@ -182,11 +182,19 @@ GraspRecognition RecognizeGrasp(const PipelineInputs& in, const PipelineParams& 
                           FormatNumber(std::round(RadToDeg(adj.angle) * 10) / 10) +
                           "° and move it away from the object; the tracked pose is kept");
     }
-    if (adj.found && adj.angle > 0 && plausible) {
+    // No orientation free of the object: the penetration-penalised one, when shallower than the input.
+    const bool shallower = !adj.found && adj.penetration_after < adj.penetration_before;
+    if ((adj.found || shallower) && adj.angle > 0 && plausible) {
       X_WH = adj.X_WH;
       g.adjustment_angle = adj.angle;
       g.adjustment_axis = adj.axis_W;
       g.adjustment_after = adj.objective_after;
+      if (!adj.found) {
+        warnings->push_back("frame " + std::to_string(frame) + ": no orientation within " + FormatNumber(60) +
+                            "° frees the hand from '" + in.demo.objects[object_index].id +
+                            "'; the best with interpenetration penalised is used (" + FormatNumber(std::round(adj.penetration_after * 1e4) / 10) +
+                            " mm deep, " + FormatNumber(std::round(adj.penetration_before * 1e4) / 10) + " mm before)");
+      }
     } else if (!adj.found && adj.penetrating_before) {
       warnings->push_back("frame " + std::to_string(frame) + ": no orientation within " + FormatNumber(60) +
                           "° frees the hand from '" + in.demo.objects[object_index].id + "'");

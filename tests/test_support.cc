@@ -45,4 +45,22 @@ void WriteFile(const std::filesystem::path& path, const std::string& contents) {
   out << contents;
 }
 
+std::vector<Eigen::Matrix3d> InjectedOrientationErrors() {
+  std::vector<Eigen::Matrix3d> out;
+  for (const Eigen::Vector3d& axis : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 1).normalized(),
+                                      Eigen::Vector3d(-1, 1, 0).normalized(), Eigen::Vector3d(0, 0, 1)}) {
+    for (double degrees : {5.0, 10.0}) out.push_back(Eigen::AngleAxisd(degrees * 3.14159265358979323846 / 180, axis).toRotationMatrix());
+  }
+  return out;
+}
+
+Eigen::Vector3d BackOfHandSensor(const Eigen::Isometry3d& X_WH) { return X_WH * Eigen::Vector3d(0.06, 0, 0.02); }
+
+Eigen::Isometry3d RotateAboutPoint(const Eigen::Isometry3d& X_WH, const Eigen::Matrix3d& R, const Eigen::Vector3d& p_W) {
+  Eigen::Isometry3d X = X_WH;
+  X.linear() = R * X_WH.linear();
+  X.translation() = p_W + R * (X_WH.translation() - p_W);
+  return X;
+}
+
 }  // namespace pbd::testing

@@ -4,6 +4,9 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
 
 namespace pbd::testing {
 
@@ -19,6 +22,15 @@ std::filesystem::path MakeTempDir(const std::string& name);
 std::string ReadFile(const std::filesystem::path& path);
 /// Writes a whole file, creating parent folders.
 void WriteFile(const std::filesystem::path& path, const std::string& contents);
+
+/// The tracker errors the hand-pose adjustment tests inject (Kang §6.3.1 Pass 2): 5° and 10° about
+/// each of x, (0, 1, 1), (−1, 1, 0) and z of W — eight rotations, in that order.
+std::vector<Eigen::Matrix3d> InjectedOrientationErrors();
+/// The tracker sensor on the back of the hand (Kang §3: moved there from the wrist): 6 cm distal,
+/// 2 cm dorsal of the palm frame's origin, in W.
+Eigen::Vector3d BackOfHandSensor(const Eigen::Isometry3d& X_WH);
+/// X_WH rotated by R about the point p_W, which stays where it is.
+Eigen::Isometry3d RotateAboutPoint(const Eigen::Isometry3d& X_WH, const Eigen::Matrix3d& R, const Eigen::Vector3d& p_W);
 
 }  // namespace pbd::testing
 

@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/primitive_shapes.h"
+#include "core/units.h"
 
 namespace pbd {
 namespace {
@@ -43,6 +44,42 @@ TEST(CollisionTest, CylinderDistanceUsesInterpolatedNormals) {
   EXPECT_NEAR(d.distance, 0.009, 3e-5);
   EXPECT_NEAR(d.n_O.dot(dir), 1.0, 1e-3);
   EXPECT_NEAR(d.n_O.z(), 0.0, 1e-9);
+}
+
+TEST(CollisionTest, NormalAtACreaseIsTheCommonNormal) {
+  // The cylinder's top rim: side and cap triangles meet there with split shading normals (radial
+  // vs +z). A point or capsule whose nearest object point lies on the rim gets the direction from
+  // the rim to it — turning continuously from radial to +z as it passes over the rim — whichever
+  // triangle the search found.
+  const double r = 0.033, h = 0.15;
+  const CollisionObject cyl = CollisionObject::Make(MakeCylinder(r, h, 64), "cylinder");
+  const Eigen::Vector3d radial = Eigen::Vector3d(std::cos(0.3), std::sin(0.3), 0);  // not at a side vertex
+  Eigen::Vector3d previous = radial;
+  for (int k = 0; k <= 18; ++k) {
+    const double a = DegToRad(5.0 * k);  // 0: level with the rim, radial; 90°: straight above it
+    const Eigen::Vector3d dir = std::cos(a) * radial + std::sin(a) * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d rim = r * std::cos(DegToRad(360.0 / 128)) * radial + Eigen::Vector3d(0, 0, h);
+    const SurfaceDistance p = cyl.CalcPointDistance(rim + 0.004 * dir);
+    ASSERT_FALSE(p.penetrating);
+    EXPECT_NEAR(p.distance, 0.004, 2e-4) << k;
+    // The direction from the rim, turning by the 5° steps with no jump; its horizontal part is
+    // the rim polygon's edge normal, up to half the 64-gon's 5.6° from `radial`.
+    EXPECT_GT(p.n_O.dot(dir), std::cos(DegToRad(3.0))) << k;
+    EXPECT_GT(p.n_O.dot(previous), std::cos(DegToRad(6.0))) << k;
+    previous = p.n_O;
+    // A fingertip capsule above the rim, along the same direction, sees the same normal.
+    const SurfaceDistance c = cyl.CalcCapsuleDistance(rim + 0.012 * dir, rim + 0.03 * dir, 0.008);
+    ASSERT_FALSE(c.penetrating);
+    EXPECT_NEAR(c.distance, 0.004, 2e-4) << k;
+    EXPECT_GT(c.n_O.dot(dir), std::cos(DegToRad(3.0))) << k;
+  }
+  // Diagonally over the rim: the common normal itself (the shading normals are 45° off it).
+  const Eigen::Vector3d diag = (radial + Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d rim = r * std::cos(DegToRad(360.0 / 128)) * radial + Eigen::Vector3d(0, 0, h);
+  EXPECT_GT(cyl.CalcPointDistance(rim + 0.004 * diag).n_O.dot(diag), std::cos(DegToRad(3.0)));
+  EXPECT_NEAR(cyl.CalcPointDistance(rim + 0.004 * diag).n_O.z(), std::sqrt(0.5), 0.01);
+  // On a face, away from the rim, the shading normal as before.
+  EXPECT_NEAR(cyl.CalcPointDistance(Eigen::Vector3d(0.01, 0, h + 0.004)).n_O.z(), 1.0, 1e-12);
 }
 
 TEST(CollisionTest, CrossingAndInsideArePenetrating) {

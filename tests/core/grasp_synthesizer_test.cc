@@ -28,8 +28,8 @@ Recognised Recognise(const HandModel& model, const SyntheticGrasp& g) {
   return r;
 }
 
-// The kinds the synthesiser currently produces with their intended contact pattern (see
-// docs/grasp-recognition.md "Synthetic grasps": the others are listed there as not yet achieved).
+// Every kind the synthesiser produces, each recognised with its intended label
+// (docs/grasp-recognition.md "Synthetic grasps").
 const SyntheticGraspKind kRecognisedKinds[] = {
     SyntheticGraspKind::kCylindricalPower, SyntheticGraspKind::kCoalHammerType1, SyntheticGraspKind::kCoalHammerType2,
     SyntheticGraspKind::kSphericalPower, SyntheticGraspKind::kTripod, SyntheticGraspKind::kPrismaticPrecision,
@@ -63,6 +63,16 @@ TEST(GraspSynthesizerTest, ThumbDecidesTheCoalHammerTypes) {
   EXPECT_FALSE(t2.web.intradigital[1].empty());
   EXPECT_GT(t2.contacts.thumb_abduction, DegToRad(20));
   EXPECT_EQ(t2.mapping.best.notation, "{(0)(1)(2345)}");
+  // Round the cylinder's side, mid-length, "at an angle to the cylindrical object axis" (§5.8) —
+  // not over an end, where its contacts would sit on the rim.
+  for (const ContactPoint& c : t2.web.contacts) {
+    EXPECT_LT(std::abs(c.n_W.z()), 0.05) << "finger " << c.finger << " segment " << c.segment;
+    EXPECT_GT(c.p_WQ.z(), 0.02);
+    EXPECT_LT(c.p_WQ.z(), 0.13);
+  }
+  // C_eff well inside the cylindrical category (τ boundaries 0.498 and 0.599).
+  EXPECT_GT(t2.mapping.best.c_eff, 0.52);
+  EXPECT_LT(t2.mapping.best.c_eff, 0.57);
 }
 
 // The fingertip grasps (core/fingertip_grasp.h): each touching digit by its distal segment only,

@@ -1,5 +1,6 @@
 #include "core/hand_pose_adjustment.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include "core/error.h"
 #include "core/grasp_synthesizer.h"
 #include "core/virtual_finger.h"
+#include "tests/test_support.h"
 
 namespace pbd {
 namespace {
@@ -41,39 +43,50 @@ TEST(HandPoseAdjustmentTest, InjectedOrientationErrorsUpTo10DegreesAreUndone) {
   for (SyntheticGraspKind kind : AllSyntheticGraspKinds()) {
     const SyntheticGrasp g = MakeSyntheticGrasp(model, kind);
     const CollisionObject obj = CollisionObject::Make(g.mesh, "object");
-    // The tracker sensor on the back of the hand (Kang §3: moved there from the wrist).
-    const Eigen::Vector3d p_W_sensor = g.X_WH * Eigen::Vector3d(0.06, 0, 0.02);
-    int recovered = 0, trials = 0;
-    for (const Eigen::Vector3d& axis : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 1).normalized(),
-                                        Eigen::Vector3d(-1, 1, 0).normalized(), Eigen::Vector3d(0, 0, 1)}) {
-      for (double deg : {5.0, 10.0}) {
-        const Eigen::Matrix3d R = Eigen::AngleAxisd(DegToRad(deg), axis).toRotationMatrix();
-        Eigen::Isometry3d X = g.X_WH;
-        X.linear() = R * g.X_WH.linear();
-        X.translation() = p_W_sensor + R * (g.X_WH.translation() - p_W_sensor);
-        const HandPoseAdjustment a = AdjustHandPose(model, g.q, X, p_W_sensor, obj, g.X_WO);
-        ++trials;
-        EXPECT_TRUE(a.found);
-        EXPECT_EQ(a.orientations_evaluated, 1 + 80 * 52);
+    const Eigen::Vector3d p_W_sensor = testing::BackOfHandSensor(g.X_WH);
+    int recovered = 0, trials = 0, penalised = 0;
+    double worst_residual = 0;
+    for (const Eigen::Matrix3d& R : testing::InjectedOrientationErrors()) {
+      const Eigen::Isometry3d X = testing::RotateAboutPoint(g.X_WH, R, p_W_sensor);
+      const HandPoseAdjustment a = AdjustHandPose(model, g.q, X, p_W_sensor, obj, g.X_WO);
+      ++trials;
+      EXPECT_EQ(a.orientations_evaluated, 1 + 80 * 52);
+      if (a.found) {
+        EXPECT_EQ(a.penetration_after, 0.0);
         if (!a.penetrating_before) {
           EXPECT_LE(a.objective_after, a.objective_before + 1e-12);
         }
-        // The sensor point does not move.
-        EXPECT_NEAR(((a.X_WH * X.inverse()) * p_W_sensor - p_W_sensor).norm(), 0.0, 1e-9);
-        if (Label(model, g.q, a.X_WH, obj, g.X_WO) == g.intended.type) ++recovered;
+      } else {
+        // Every orientation interpenetrates (a wrap grasp): interpenetration penalised, shallower than the input.
+        ++penalised;
+        EXPECT_TRUE(a.penetrating_before);
+        EXPECT_LT(a.penetration_after, a.penetration_before);
       }
+      // The sensor point does not move.
+      EXPECT_NEAR(((a.X_WH * X.inverse()) * p_W_sensor - p_W_sensor).norm(), 0.0, 1e-9);
+      worst_residual = std::max(worst_residual, Eigen::AngleAxisd(a.X_WH.linear() * g.X_WH.linear().transpose()).angle());
+      if (Label(model, g.q, a.X_WH, obj, g.X_WO) == g.intended.type) ++recovered;
     }
-    std::printf("[ report   ] hand-pose adjustment, %s: label recovered after %d of %d injected errors\n",
-                SyntheticGraspKindName(kind), recovered, trials);
-    // Every one for the grasps whose recognition has margin; the coal-hammers' C_eff sit near the τ
-    // boundaries and the fingertip grasps' middle phalanges near the 1 cm tolerance (the adjustment
-    // restores the contacts, not their count): at least 6 of 8 (docs/grasp-recognition.md).
-    const bool exact = kind == SyntheticGraspKind::kCylindricalPower || kind == SyntheticGraspKind::kSphericalPower ||
-                       kind == SyntheticGraspKind::kLateralPinch;
-    if (exact) {
+    std::printf("[ report   ] hand-pose adjustment, %s: label recovered after %d of %d injected errors; worst residual "
+                "orientation error %.2f°; %d penetration-penalised results\n",
+                SyntheticGraspKindName(kind), recovered, trials, RadToDeg(worst_residual), penalised);
+    // Every one for the power grasps and the lateral pinch. The fingertip grasps' tips stand 3 mm
+    // off their object (beyond that the middle phalanges come within the 1 cm tolerance,
+    // core/grasp_synthesizer.h); the adjustment brings the tips nearer than that, their middle
+    // phalanges into the tolerance, and the grasp becomes a pinch: at least 6 of 8
+    // (docs/grasp-recognition.md "Hand-pose adjustment").
+    const bool fingertip = kind == SyntheticGraspKind::kTripod || kind == SyntheticGraspKind::kPrismaticPrecision;
+    if (!fingertip) {
       EXPECT_EQ(recovered, trials) << SyntheticGraspKindName(kind);
     } else {
       EXPECT_GE(recovered, 6) << SyntheticGraspKindName(kind);
+    }
+    // The cylinders fix the orientation (the sphere and the plates leave rotations that slide the
+    // hand over them): the injected 5-10° come back to within a few degrees.
+    const bool cylinder = kind == SyntheticGraspKind::kCylindricalPower || kind == SyntheticGraspKind::kCoalHammerType1 ||
+                          kind == SyntheticGraspKind::kCoalHammerType2;
+    if (cylinder) {
+      EXPECT_LT(worst_residual, DegToRad(6.0)) << SyntheticGraspKindName(kind);
     }
   }
 }

@@ -41,9 +41,8 @@ TEST(GraspYcbTest, SoupCanGraspsAreRecognisedAsOnThePrimitiveCylinder) {
   ASSERT_NEAR(0.5 * b.size().x(), 0.033, 0.002);  // the thesis's 3.3 cm radius
   const HandModel model = HandModel::Make({});
   const CollisionObject object = CollisionObject::Make(can, "005_tomato_soup_can.obj");
-  // Of the kinds the can fits (the 3.3 cm cylinder's), the type 2 coal-hammer is not recognised on
-  // it yet (its C_eff falls on the spherical side of 0.498): docs/grasp-recognition.md.
-  for (SyntheticGraspKind kind : {SyntheticGraspKind::kCylindricalPower}) {
+  // The kinds the can fits: those of the 3.3 cm cylinder.
+  for (SyntheticGraspKind kind : {SyntheticGraspKind::kCylindricalPower, SyntheticGraspKind::kCoalHammerType2}) {
     const SyntheticGrasp g = MakeSyntheticGrasp(model, kind, can);
     bool penetrating = true;
     EXPECT_EQ(Recognise(model, g.q, g.X_WH, object, &penetrating), g.intended.type) << SyntheticGraspKindName(kind);
@@ -51,22 +50,29 @@ TEST(GraspYcbTest, SoupCanGraspsAreRecognisedAsOnThePrimitiveCylinder) {
   }
 }
 
-TEST(GraspYcbTest, SoupCanAdjustmentUndoesAnInjectedError) {
+TEST(GraspYcbTest, SoupCanAdjustmentUndoesInjectedErrors) {
   PBD_REQUIRE_SHARED_DATA("objects/ycb/005_tomato_soup_can/005_tomato_soup_can.obj");
   const TriangleMesh can = LoadSoupCan();
   const HandModel model = HandModel::Make({});
   const CollisionObject object = CollisionObject::Make(can, "005_tomato_soup_can.obj");
-  const SyntheticGrasp g = MakeSyntheticGrasp(model, SyntheticGraspKind::kCylindricalPower, can);
-  const Eigen::Vector3d p_W_sensor = g.X_WH * Eigen::Vector3d(0.06, 0, 0.02);
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(DegToRad(8), Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
-  Eigen::Isometry3d X = g.X_WH;
-  X.linear() = R * g.X_WH.linear();
-  X.translation() = p_W_sensor + R * (g.X_WH.translation() - p_W_sensor);
-  const HandPoseAdjustment a = AdjustHandPose(model, g.q, X, p_W_sensor, object, g.X_WO);
-  ASSERT_TRUE(a.found);
-  bool penetrating = true;
-  EXPECT_EQ(Recognise(model, g.q, a.X_WH, object, &penetrating), GraspType::kCylindricalPower);
-  EXPECT_FALSE(penetrating);
+  // The primitives' injected errors (tests/core/hand_pose_adjustment_test.cc).
+  for (SyntheticGraspKind kind : {SyntheticGraspKind::kCylindricalPower, SyntheticGraspKind::kCoalHammerType2}) {
+    const SyntheticGrasp g = MakeSyntheticGrasp(model, kind, can);
+    const Eigen::Vector3d p_W_sensor = testing::BackOfHandSensor(g.X_WH);
+    int recovered = 0, trials = 0;
+    for (const Eigen::Matrix3d& R : testing::InjectedOrientationErrors()) {
+      const HandPoseAdjustment a =
+          AdjustHandPose(model, g.q, testing::RotateAboutPoint(g.X_WH, R, p_W_sensor), p_W_sensor, object, g.X_WO);
+      ++trials;
+      EXPECT_TRUE(a.found || a.penetration_after < a.penetration_before) << SyntheticGraspKindName(kind);
+      bool penetrating = true;
+      if (Recognise(model, g.q, a.X_WH, object, &penetrating) == g.intended.type) ++recovered;
+      if (a.found) {
+        EXPECT_FALSE(penetrating) << SyntheticGraspKindName(kind) << " error " << trials;
+      }
+    }
+    EXPECT_EQ(recovered, trials) << SyntheticGraspKindName(kind);
+  }
 }
 
 }  // namespace
