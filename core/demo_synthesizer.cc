@@ -24,8 +24,8 @@ HandJoints OpenPosture() {
   for (int f = 0; f < 4; ++f) {
     q[kIndexMcp + 4 * f] = DegToRad(10);
     q[kIndexPip + 4 * f] = DegToRad(15);
-    q[kIndexDip + 4 * f] = EstimateDipFromPip(q[kIndexPip + 4 * f]);
   }
+  CoupleDipsToPips(&q);
   return q;
 }
 
@@ -41,8 +41,8 @@ HandJoints PreshapePosture() {
   for (int f = 0; f < 4; ++f) {
     q[kIndexMcp + 4 * f] = DegToRad(15);
     q[kIndexPip + 4 * f] = DegToRad(25);
-    q[kIndexDip + 4 * f] = EstimateDipFromPip(q[kIndexPip + 4 * f]);
   }
+  CoupleDipsToPips(&q);
   return q;
 }
 
@@ -261,9 +261,7 @@ Demonstration MakePickAndPlaceDemonstration(const PickAndPlaceParams& p) {
       if (d % 4 == 3 && d > kThumbIp) continue;  // DIP follows PIP
       f.q[d] += p.tremor_angle * noise.Normal();
     }
-    for (int finger = 0; finger < 4; ++finger) {
-      f.q[kIndexDip + 4 * finger] = EstimateDipFromPip(f.q[kIndexPip + 4 * finger]);
-    }
+    CoupleDipsToPips(&f.q);
     f.X_WH = Eigen::Isometry3d::Identity();
     f.X_WH.linear() = (tremor * q_WH).normalized().toRotationMatrix();
     f.X_WH.translation() = p_WH;

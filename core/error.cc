@@ -1,7 +1,9 @@
 #include "core/error.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace pbd {
@@ -23,6 +25,12 @@ std::string FormatNumber(double value) {
   char buf[64];
   const auto result = std::to_chars(buf, buf + sizeof(buf), value);
   return std::string(buf, result.ptr);
+}
+
+std::string FormatFixed(double value, int decimals) {
+  char buf[352];  // "%.*f" of the largest double with up to 30 decimals
+  std::snprintf(buf, sizeof(buf), "%.*f", std::clamp(decimals, 0, 30), value);
+  return buf;
 }
 
 }  // namespace pbd

@@ -25,6 +25,9 @@ void Demand(bool condition, const char* expression, const char* file, int line);
 
 /// Formats a double for messages: shortest round-trip representation, "nan"/"inf" spelled out.
 std::string FormatNumber(double value);
+/// Formats a double with `decimals` digits after the point (printf "%.*f": "nan", "inf" as printf
+/// spells them), for printouts and labels.
+std::string FormatFixed(double value, int decimals);
 
 }  // namespace pbd
 

@@ -244,8 +244,8 @@ HandJoints MakeClawPosture() {
   for (int f = 0; f < 4; ++f) {
     q[kIndexMcp + 4 * f] = DegToRad(30);
     q[kIndexPip + 4 * f] = DegToRad(90);
-    q[kIndexDip + 4 * f] = EstimateDipFromPip(q[kIndexPip + 4 * f]);
   }
+  CoupleDipsToPips(&q);
   return q;
 }
 

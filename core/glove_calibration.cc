@@ -73,9 +73,7 @@ GloveAngles CalcGloveAngles(const GloveCalibration& calibration, const GloveRawS
   q[kRingPip] = a[kGloveRingPij];
   q[kLittleMcp] = a[kGlovePinkyMpj];
   q[kLittlePip] = a[kGlovePinkyPij];
-  for (int finger = 0; finger < 4; ++finger) {
-    q[kIndexDip + 4 * finger] = EstimateDipFromPip(q[kIndexPip + 4 * finger]);
-  }
+  CoupleDipsToPips(&q);
 
   // Relative abduction sensors → per-finger abduction, the middle finger the reference.
   q[kMiddleAbd] = 0;

@@ -129,8 +129,8 @@ HandJoints Flexed(double mcp, double pip, double abd_index, double abd_ring, dou
   for (int f = 0; f < 4; ++f) {
     q[kIndexMcp + 4 * f] = mcp;
     q[kIndexPip + 4 * f] = pip;
-    q[kIndexDip + 4 * f] = EstimateDipFromPip(pip);
   }
+  CoupleDipsToPips(&q);
   q[kIndexAbd] = abd_index;
   q[kRingAbd] = abd_ring;
   q[kLittleAbd] = abd_little;
@@ -287,7 +287,7 @@ std::optional<SyntheticGrasp> MakeFingertipSyntheticGrasp(const HandModel& model
     for (int digit = 1; digit <= 4; ++digit) targets.push_back({digit, c + Eigen::Vector3d(half.x(), (2.5 - digit) * 0.016, 0), n_far});
     targets.push_back({0, c + Eigen::Vector3d(-half.x(), 0.008, 0), n_near});
   }
-  for (int f = 0; f < 4; ++f) q_nominal[kIndexDip + 4 * f] = EstimateDipFromPip(q_nominal[kIndexPip + 4 * f]);
+  CoupleDipsToPips(&q_nominal);
   FingertipGraspParams params;
   params.tip_clearance = 0.003;
   params.margin = 0.002;

@@ -343,4 +343,8 @@ std::vector<LimitViolation> FindLimitViolations(const HandModel& model, const Ha
 // Kang §3.1 (ref. [21]): DIP estimated from PIP, θ_DIP = 2/3 θ_PIP (Rijpkema & Girard 1991).
 double EstimateDipFromPip(double pip_rad) { return pip_rad * (2.0 / 3.0); }
 
+void CoupleDipsToPips(HandJoints* q) {
+  for (int f = 0; f < 4; ++f) (*q)[kIndexDip + 4 * f] = EstimateDipFromPip((*q)[kIndexPip + 4 * f]);
+}
+
 }  // namespace pbd

@@ -156,5 +156,7 @@ std::vector<LimitViolation> FindLimitViolations(const HandModel& model, const Ha
 /// DIP flexion estimated from PIP flexion when the glove does not measure DIP (Kang §3.1, ref. [21]):
 /// θ_DIP = (2/3) θ_PIP (docs/hand-model.md states the source).
 double EstimateDipFromPip(double pip_rad);
+/// Sets each finger's DIP to EstimateDipFromPip of its PIP (the thumb has no DIP).
+void CoupleDipsToPips(HandJoints* q);
 
 }  // namespace pbd

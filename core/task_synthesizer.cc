@@ -68,10 +68,6 @@ HandJoints GraspPosture(double radius) {
   return q;
 }
 
-void SetDips(HandJoints* q) {
-  for (int f = 0; f < 4; ++f) (*q)[kIndexDip + 4 * f] = EstimateDipFromPip((*q)[kIndexPip + 4 * f]);
-}
-
 // The preshape of a fingertip grasp (§4.3.1: the aperture opens beyond the object): the grasp
 // posture with every finger's MCP and PIP 25° more extended, the fingers 5° more spread, the thumb
 // 12.5° less abducted and its IP 25° more extended — the fingertip polygon about 1.5 times the
@@ -93,7 +89,7 @@ HandJoints OpenedFrom(const HandJoints& q_grasp) {
   q[kLittleAbd] = std::min(q[kLittleAbd] + DegToRad(5), DegToRad(30));
   q[kThumbCmcAbd] = std::max(q[kThumbCmcAbd] - DegToRad(12.5), 0.0);
   q[kThumbIp] = std::max(q[kThumbIp] - DegToRad(25), DegToRad(-20));
-  SetDips(&q);
+  CoupleDipsToPips(&q);
   return q;
 }
 
@@ -177,7 +173,7 @@ Eigen::Isometry3d GraspInObject(ManipulationKind kind, const ObjectInfo& obj, co
     // curled fingers (docs/segmentation.md "Synthesizer").
     R_OH = Eigen::AngleAxisd(DegToRad(-45), Eigen::Vector3d::UnitY()).toRotationMatrix() * R_OH;
     HandJoints q = GraspPosture(obj.grasp_radius);
-    SetDips(&q);
+    CoupleDipsToPips(&q);
     const HandPose pose = HandModel::Make(hand).CalcForwardKinematics(q);
     const Eigen::Vector3d p_HC = CalcFingertipPolygon(pose.p_HF, Eigen::Vector3d::Zero()).p_C;
     Eigen::Vector3d p_OH = Eigen::Vector3d(0, 0, obj.grasp_height) - R_OH * p_HC;
@@ -274,7 +270,7 @@ FingertipPlan PlanFingertipGrasp(const SubtaskSpec& spec, const std::string& mod
     for (int digit = 1; digit <= 4; ++digit) add(digit, mid + (2.5 - digit) * 0.016 * axis_W + radius * n_far, n_far);
     add(0, mid + 0.008 * axis_W + radius * n_near, n_near);
   }
-  SetDips(&q_nominal);
+  CoupleDipsToPips(&q_nominal);
   FingertipGraspParams params;
   params.tip_clearance = 0.003;
   params.margin = 0.002;
@@ -636,7 +632,7 @@ SynthesizedTask MakeTaskDemonstration(const TaskSynthesisParams& p) {
     Frame f;
     f.t = ti;
     f.q = s.q + p.joint_noise * dq;
-    SetDips(&f.q);
+    CoupleDipsToPips(&f.q);
     const double angle = p.orientation_noise * dr.norm();
     const Eigen::Matrix3d R_noise =
         angle > 0 ? Eigen::AngleAxisd(angle, dr.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();

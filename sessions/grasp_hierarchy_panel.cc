@@ -5,6 +5,7 @@
 
 #include "core/units.h"
 #include "io/grasp_hierarchy_json.h"
+#include "core/error.h"
 
 namespace pbd {
 namespace {
@@ -15,9 +16,7 @@ const char* const kFull = "\xE2\x97\x8F";  // ● active segment
 const char* const kOpen = "\xE2\x97\x8B";  // ○ inactive segment
 
 std::string Fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  std::string s = buf;
+  std::string s = FormatFixed(v, digits);  // "-0.00" is printed "0.00"
   if (s.size() > 1 && s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
   return s;
 }

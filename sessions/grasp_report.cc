@@ -6,22 +6,17 @@
 
 #include "core/units.h"
 #include "io/contacts_json.h"
+#include "core/error.h"
 
 namespace pbd {
 namespace {
 
-std::string Fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
-}
-
 void AppendConfiguration(std::ostringstream& s, const char* title, const VirtualFingerConfiguration& c) {
-  s << title << " effective cohesive index = " << Fixed(c.c_eff, 6) << "; configuration " << c.notation << "\n";
+  s << title << " effective cohesive index = " << FormatFixed(c.c_eff, 6) << "; configuration " << c.notation << "\n";
   for (size_t k = 0; k < c.vfs.size(); ++k) {
     s << "Virtual finger vf" << k << " = {";
     for (int f : c.vfs[k].fingers) s << ' ' << f;
-    s << " }; Cohesive index = " << Fixed(c.vfs[k].cohesive_index, 6) << "\n";
+    s << " }; Cohesive index = " << FormatFixed(c.vfs[k].cohesive_index, 6) << "\n";
   }
   s << "-----\n";
 }
@@ -51,29 +46,29 @@ std::string FormatGraspReport(const GraspReport& r) {
   if (r.mapping.next_best.has_value()) AppendConfiguration(s, "Next best", *r.mapping.next_best);
   s << "Contact code is " << r.web.contact_code << " (little ... palm)\n";
   s << "N_0 = " << r.web.n0 << "; N_1 = " << r.web.n1 << " (active fingers incl. palm; active segments)\n";
-  s << "Contact web planarity RMS = " << Fixed(MToCm(r.web.planarity_rms), 6) << " (cm)\n";
+  s << "Contact web planarity RMS = " << FormatFixed(MToCm(r.web.planarity_rms), 6) << " (cm)\n";
   s << "Grasp is a " << (r.web.volar ? "volar" : "non-volar") << ", " << (g.power ? "power" : "precision")
     << " grasp.\n";
   if (r.web.volar) {
-    s << "Gauss values = " << Fixed(g.gauss_values[0], 6) << ", " << Fixed(g.gauss_values[1], 6) << ", "
-      << Fixed(g.gauss_values[2], 6) << " (cylindrical/type 2 coal-hammer, type 1 coal-hammer, spherical)\n";
+    s << "Gauss values = " << FormatFixed(g.gauss_values[0], 6) << ", " << FormatFixed(g.gauss_values[1], 6) << ", "
+      << FormatFixed(g.gauss_values[2], 6) << " (cylindrical/type 2 coal-hammer, type 1 coal-hammer, spherical)\n";
   } else {
     s << "Grasp is " << (g.fingertip ? "Fingertip Grasp" : "Composite Non-volar Grasp") << ".\n";
   }
   s << "Thumb abduction angle = ";
   if (g.thumb_abduction.has_value())
-    s << Fixed(RadToDeg(*g.thumb_abduction), 1) << " degs\n";
+    s << FormatFixed(RadToDeg(*g.thumb_abduction), 1) << " degs\n";
   else
     s << "not given\n";
-  s << "RMS error: prismatic_fit = " << Fixed(MToCm(g.prismatic_fit_rms), 6) << "; disc_fit = "
-    << (std::isfinite(g.disc_fit_rms) ? Fixed(MToCm(g.disc_fit_rms), 6) : std::string("inf")) << " (cm)\n";
+  s << "RMS error: prismatic_fit = " << FormatFixed(MToCm(g.prismatic_fit_rms), 6) << "; disc_fit = "
+    << (std::isfinite(g.disc_fit_rms) ? FormatFixed(MToCm(g.disc_fit_rms), 6) : std::string("inf")) << " (cm)\n";
   s << "Grasp is " << GraspLabelName(g.label) << ". [label " << GraspTypeId(g.label.type) << "]\n";
   s << "Number of virtual fingers = " << r.mapping.best.vfs.size() << "\n";
   s << "Number of opposition spaces = " << r.oppositions.size() << "\n";
   if (!r.oppositions.empty()) s << "Virtual fingers involved in opposition spaces:\n";
   for (size_t k = 0; k < r.oppositions.size(); ++k) {
     const OppositionSpace& o = r.oppositions[k];
-    s << "  opp" << k << " : vf" << o.vf_a << ", vf" << o.vf_b << "; Opposition strength = " << Fixed(o.strength, 6)
+    s << "  opp" << k << " : vf" << o.vf_a << ", vf" << o.vf_b << "; Opposition strength = " << FormatFixed(o.strength, 6)
       << "; " << OppositionTypeName(o.type) << "\n";
   }
   for (const std::string& w : g.warnings) s << "Warning: " << w << "\n";

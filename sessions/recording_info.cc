@@ -15,12 +15,6 @@
 namespace pbd {
 namespace {
 
-std::string Fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
-}
-
 std::string Pad(const std::string& s, size_t width) {
   return s.size() >= width ? s : s + std::string(width - s.size(), ' ');
 }
@@ -74,17 +68,17 @@ std::string FormatRecordingInfo(const RecordingInfo& info) {
   out << "recording   " << info.path.string() << "  (" << RecordingFormatName(info.format) << ")\n";
   if (!d.name.empty()) out << "name        " << d.name << "\n";
   out << "hand        " << (d.hand.handedness == Handedness::kRight ? "right" : "left") << ", length "
-      << Fixed(MToCm(d.hand.hand_length), 1) << " cm, breadth " << Fixed(MToCm(d.hand.hand_breadth), 1)
+      << FormatFixed(MToCm(d.hand.hand_length), 1) << " cm, breadth " << FormatFixed(MToCm(d.hand.hand_breadth), 1)
       << " cm\n";
-  out << "frames      " << s.num_frames << " over " << Fixed(s.duration, 3) << " s";
+  out << "frames      " << s.num_frames << " over " << FormatFixed(s.duration, 3) << " s";
   if (s.num_frames > 1) {
-    out << " at " << Fixed(s.rate, 1) << " Hz (dt " << Fixed(s.min_dt * 1e3, 2) << "–"
-        << Fixed(s.max_dt * 1e3, 2) << " ms, " << s.gaps << (s.gaps == 1 ? " gap" : " gaps") << ")";
+    out << " at " << FormatFixed(s.rate, 1) << " Hz (dt " << FormatFixed(s.min_dt * 1e3, 2) << "–"
+        << FormatFixed(s.max_dt * 1e3, 2) << " ms, " << s.gaps << (s.gaps == 1 ? " gap" : " gaps") << ")";
   }
   out << "\n";
   out << "tracker     " << (s.frames_with_tracker > 0 ? "raw sensor poses at " + std::to_string(s.frames_with_tracker) + " frames" : "hand poses only") << "\n";
   if (s.frames_with_fit_residual > 0) {
-    out << "landmark IK residual up to " << Fixed(s.max_fit_residual * 1e3, 2) << " mm ("
+    out << "landmark IK residual up to " << FormatFixed(s.max_fit_residual * 1e3, 2) << " mm ("
         << s.frames_with_fit_residual << " frames)\n";
   }
   out << "objects     " << s.objects.size() << "\n";
@@ -102,8 +96,8 @@ std::string FormatRecordingInfo(const RecordingInfo& info) {
     if (i < info.models.size() && !info.models[i].path.empty()) {
       const ObjectModelInfo& m = info.models[i];
       out << "  " << std::string(17, ' ') << (m.is_asset ? "asset, " : "") << m.triangles << " triangles, "
-          << Fixed(MToCm(m.extent.x()), 1) << " x " << Fixed(MToCm(m.extent.y()), 1) << " x "
-          << Fixed(MToCm(m.extent.z()), 1) << " cm" << (m.textured ? ", textured" : "") << "\n";
+          << FormatFixed(MToCm(m.extent.x()), 1) << " x " << FormatFixed(MToCm(m.extent.y()), 1) << " x "
+          << FormatFixed(MToCm(m.extent.z()), 1) << " cm" << (m.textured ? ", textured" : "") << "\n";
     }
   }
   out << "forces      " << (s.frames_with_forces > 0 ? std::to_string(s.frames_with_forces) + " frames" : "none") << "\n";
@@ -115,9 +109,9 @@ std::string FormatRecordingInfo(const RecordingInfo& info) {
       const JointLimit& r = s.joint_range[static_cast<size_t>(dof)];
       const JointLimit& lim = model.limit(dof);
       const bool outside = r.lower < lim.lower || r.upper > lim.upper;
-      out << "  " << Pad(std::string(HandDofName(dof)), 22) << PadLeft(Fixed(RadToDeg(r.lower), 1), 8)
-          << " " << PadLeft(Fixed(RadToDeg(r.upper), 1), 8) << "   [" << Fixed(RadToDeg(lim.lower), 0)
-          << ", " << Fixed(RadToDeg(lim.upper), 0) << "]" << (outside ? "  outside limits" : "") << "\n";
+      out << "  " << Pad(std::string(HandDofName(dof)), 22) << PadLeft(FormatFixed(RadToDeg(r.lower), 1), 8)
+          << " " << PadLeft(FormatFixed(RadToDeg(r.upper), 1), 8) << "   [" << FormatFixed(RadToDeg(lim.lower), 0)
+          << ", " << FormatFixed(RadToDeg(lim.upper), 0) << "]" << (outside ? "  outside limits" : "") << "\n";
     }
   }
   std::vector<std::string> warnings = d.import_warnings;

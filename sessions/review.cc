@@ -33,14 +33,6 @@
 namespace pbd {
 namespace {
 
-std::string Fixed(double v, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
-
 // The SegmentationResult the panels draw: the breakpoints in force (with their confidence) and the
 // frame classification they imply.
 SegmentationResult MakeDisplayedSegmentation(const MotionProfiles& profiles, const SessionResults& r) {
@@ -99,7 +91,7 @@ Eigen::Isometry3d AdjustedHandPose(const Eigen::Isometry3d& X_WH, const GraspRec
 }
 
 std::string FormatRangeAnalysis(const RangeAnalysis& range) {
-  auto mm = [](double m) { return Fixed(1000 * m, 2) + " mm"; };
+  auto mm = [](double m) { return FormatFixed(1000 * m, 2) + " mm"; };
   if (range.version == 1 && range.poses.size() == 2) {
     const RangePose& before = range.poses[0];
     const RangePose& after = range.poses[1];
@@ -123,7 +115,7 @@ std::string FormatRangeAnalysis(const RangeAnalysis& range) {
   std::string out = "Version 2 tracking (Kang §6.5.2): " + std::to_string(range.poses.size() - kept) + " of " +
                     std::to_string(range.poses.size()) + " frames refined against their range images";
   if (kept < static_cast<int>(range.poses.size())) {
-    out += " (RMS " + Fixed(1000 * lo, 2) + "–" + mm(hi) + ", at most " + mm(moved) + " from the tracker's estimate, deepest "
+    out += " (RMS " + FormatFixed(1000 * lo, 2) + "–" + mm(hi) + ", at most " + mm(moved) + " from the tracker's estimate, deepest "
            "penetration of a stationary object " + mm(pen) + ")";
   }
   if (kept > 0) out += "; " + std::to_string(kept) + " kept the tracker's pose (too few range points)";
@@ -282,11 +274,11 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
   page.summary = {
       {"Recording", session.recording.path + " (" + session.recording.format + ")"},
       {"Content hash", session.recording.content_hash},
-      {"Frames", std::to_string(n) + " over " + Fixed(duration, 2) + " s (" +
-                     (duration > 0 ? Fixed((n - 1) / duration, 2) : std::string("–")) + " Hz)"},
+      {"Frames", std::to_string(n) + " over " + FormatFixed(duration, 2) + " s (" +
+                     (duration > 0 ? FormatFixed((n - 1) / duration, 2) : std::string("–")) + " Hz)"},
       {"Subtasks", std::to_string(r.subtasks.size()) +
                        (r.segmentation_overridden ? " (operator's breakpoints)" : " (computed, Kang §4.4.2)")},
-      {"Objective E", std::isfinite(r.objective) ? Fixed(r.objective, 5) : std::string("– (conditions not met)")},
+      {"Objective E", std::isfinite(r.objective) ? FormatFixed(r.objective, 5) : std::string("– (conditions not met)")},
       {"Candidates H0", std::to_string(r.candidates.size())},
       {"Session", page.session_file + ", revision " + std::to_string(session.revision)},
       {"Analysed by", "pbd " + session.provenance.pbd_version + " on " + session.provenance.created_at},
@@ -303,7 +295,7 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
     if (!b.low_confidence) continue;
     std::string text = std::string(b.kind == Phase::kGrasp ? "Grasp" : "Ungrasp") + " breakpoint of subtask " +
                        std::to_string(b.subtask) + " at frame " + std::to_string(b.frame) +
-                       " is low-confidence (E worsens by " + Fixed(100 * b.relative_margin, 1) + " % at its best alternative";
+                       " is low-confidence (E worsens by " + FormatFixed(100 * b.relative_margin, 1) + " % at its best alternative";
     text += b.alternative_frame >= 0 ? ", frame " + std::to_string(b.alternative_frame) + ")" : ")";
     if (b.stiller_candidate >= 0) {
       text += "; the hand is stiller at frame " + std::to_string(b.stiller_candidate) + ", in a neighbouring phase";
@@ -431,8 +423,8 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
     result.video_frames = writer->Close();
     result.video = video;
     page.video = "replay.webm";
-    page.video_caption = "The demonstration in real time (" + Fixed(t1 - t0, 1) + " s, " + std::to_string(n) +
-                         " recorded frames shown at " + Fixed(options.video_fps, 0) +
+    page.video_caption = "The demonstration in real time (" + FormatFixed(t1 - t0, 1) + " s, " + std::to_string(n) +
+                         " recorded frames shown at " + FormatFixed(options.video_fps, 0) +
                          " fps): the hand model and the objects as the analysis has them move.";
   }
 
@@ -454,31 +446,31 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
     const Breakpoint& bu = r.breakpoints[2 * (s.subtask - 1) + 1];
     auto conf = [](const Breakpoint& b) {
       if (!std::isfinite(b.relative_margin)) return std::string("operator's");
-      return Fixed(100 * b.relative_margin, 1) + " % margin" + (b.low_confidence ? " (LOW)" : "");
+      return FormatFixed(100 * b.relative_margin, 1) + " % margin" + (b.low_confidence ? " (LOW)" : "");
     };
     sec.facts = {
-        {"Grasp frame g", std::to_string(s.grasp_frame) + " (t = " + Fixed(demo.frames[s.grasp_frame].t, 2) + " s, " +
+        {"Grasp frame g", std::to_string(s.grasp_frame) + " (t = " + FormatFixed(demo.frames[s.grasp_frame].t, 2) + " s, " +
                               conf(bg) + ")"},
-        {"Ungrasp frame u", std::to_string(s.ungrasp_frame) + " (t = " + Fixed(demo.frames[s.ungrasp_frame].t, 2) +
+        {"Ungrasp frame u", std::to_string(s.ungrasp_frame) + " (t = " + FormatFixed(demo.frames[s.ungrasp_frame].t, 2) +
                                 " s, " + conf(bu) + ")"},
         {"Grasped object", s.object.id.empty() ? std::string("none")
                                                : s.object.id + (s.object.overridden ? " (operator's choice)"
-                                                                                    : " (" + Fixed(100 * s.object.distance, 1) +
+                                                                                    : " (" + FormatFixed(100 * s.object.distance, 1) +
                                                                                           " cm from the fingertip centroid)")},
         {"Grasp", GraspLabelName(s.label) + (s.label_overridden ? " (operator's label)" : "")},
     };
     if (s.grasp) {
       const GraspRecognition& g = *s.grasp;
-      sec.facts.push_back({"Virtual fingers", g.best.notation + ", C_eff = " + Fixed(g.best.c_eff, 4) +
+      sec.facts.push_back({"Virtual fingers", g.best.notation + ", C_eff = " + FormatFixed(g.best.c_eff, 4) +
                                                   (g.next_best ? "; next " + g.next_best->notation + " " +
-                                                                     Fixed(g.next_best->c_eff, 4)
+                                                                     FormatFixed(g.next_best->c_eff, 4)
                                                                : std::string())});
       sec.facts.push_back({"Contact code", g.contact_code + " (N0 = " + std::to_string(g.n0) +
                                                ", N1 = " + std::to_string(g.n1) + (g.volar ? ", volar" : "") + ")"});
       if (g.adjustment_angle > 0) {
-        sec.facts.push_back({"Hand-pose adjustment", Fixed(RadToDeg(g.adjustment_angle), 2) + "° (objective " +
-                                                         Fixed(100 * g.adjustment_before, 2) + " → " +
-                                                         Fixed(100 * g.adjustment_after, 2) + " cm)"});
+        sec.facts.push_back({"Hand-pose adjustment", FormatFixed(RadToDeg(g.adjustment_angle), 2) + "° (objective " +
+                                                         FormatFixed(100 * g.adjustment_before, 2) + " → " +
+                                                         FormatFixed(100 * g.adjustment_after, 2) + " cm)"});
       }
       if (s.label_overridden && g.classification.label.type != s.label.type) {
         sec.flags.push_back({ReviewFlagLevel::kInfo,
@@ -499,10 +491,10 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
     if (s.range && !s.range->poses.empty()) sec.facts.push_back({"Range analysis", FormatRangeAnalysis(*s.range)});
     for (const RepetitiveMotionSummary& m : s.repetitive_motion) {
       sec.facts.push_back({"Repetitive motion", "frames " + std::to_string(m.first_frame) + "–" +
-                                                    std::to_string(m.last_frame) + ": " + Fixed(m.turns, 1) +
-                                                    " turns at " + Fixed(m.frequency_hz, 2) + " Hz over " +
-                                                    Fixed(m.duration_s, 1) + " s about (" + Fixed(m.axis_W.x(), 2) +
-                                                    ", " + Fixed(m.axis_W.y(), 2) + ", " + Fixed(m.axis_W.z(), 2) +
+                                                    std::to_string(m.last_frame) + ": " + FormatFixed(m.turns, 1) +
+                                                    " turns at " + FormatFixed(m.frequency_hz, 2) + " Hz over " +
+                                                    FormatFixed(m.duration_s, 1) + " s about (" + FormatFixed(m.axis_W.x(), 2) +
+                                                    ", " + FormatFixed(m.axis_W.y(), 2) + ", " + FormatFixed(m.axis_W.z(), 2) +
                                                     ") — a screw-turning hint (Kang §6.7)"});
     }
     if (bg.low_confidence || bu.low_confidence) {
@@ -621,7 +613,7 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
     if (t.plan.feasible) {
       page.summary.push_back({"Robot plan (" + robot_title + ")",
                               "feasible: " + std::to_string(t.plan.points.size()) + " states, " +
-                                  Fixed(t.plan.duration, 1) + " s of motion, " + std::to_string(t.plan.skills.size()) +
+                                  FormatFixed(t.plan.duration, 1) + " s of motion, " + std::to_string(t.plan.skills.size()) +
                                   " skill call(s); hand mounted " + t.mount + (t.arm_placed_automatically ? ", arm placed automatically" : "") +
                                   " (" + folder + "/plan.json)" + where});
     } else {
@@ -638,8 +630,8 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
         sec.facts.push_back({"Robot grasp (" + t.hand_name + ")",
                              std::string(RobotGraspKindName(g.kind)) + " grasp" +
                                  (g.feasible ? ": " + std::to_string(g.contacts.size()) + " contacts, ε = " +
-                                                   Fixed(g.quality.epsilon, 3) + ", penetration " +
-                                                   Fixed(1000 * g.max_penetration, 2) + " mm"
+                                                   FormatFixed(g.quality.epsilon, 3) + ", penetration " +
+                                                   FormatFixed(1000 * g.max_penetration, 2) + " mm"
                                              : " infeasible: " + g.reason)});
         const std::string file = folder + "/subtask_" + std::to_string(st.subtask) + "_grasp.png";
         if (std::filesystem::exists(out_dir / file)) {
@@ -662,24 +654,24 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
       ReviewRobotSection rs;
       rs.id = "robot-" + stem;
       rs.title = robot_title;
-      rs.facts.push_back({"Plan", std::to_string(t.plan.points.size()) + " states, " + Fixed(t.plan.duration, 1) +
+      rs.facts.push_back({"Plan", std::to_string(t.plan.points.size()) + " states, " + FormatFixed(t.plan.duration, 1) +
                                       " s of motion, " + std::to_string(t.plan.skills.size()) + " skill call(s)"});
-      rs.facts.push_back({"Arm base", "(" + Fixed(t.X_WA.translation().x(), 3) + ", " + Fixed(t.X_WA.translation().y(), 3) +
-                                          ", " + Fixed(t.X_WA.translation().z(), 3) + ") m" +
+      rs.facts.push_back({"Arm base", "(" + FormatFixed(t.X_WA.translation().x(), 3) + ", " + FormatFixed(t.X_WA.translation().y(), 3) +
+                                          ", " + FormatFixed(t.X_WA.translation().z(), 3) + ") m" +
                                           (t.arm_placed_automatically ? ", placed automatically" : "") +
                                           "; hand mounted " + t.mount});
       if (!media.snapshots.empty()) {
         result.images.push_back(media.snapshots);
         std::string times;
-        for (double at : media.snapshot_times) times += (times.empty() ? "" : ", ") + Fixed(at, 1) + " s";
+        for (double at : media.snapshot_times) times += (times.empty() ? "" : ", ") + FormatFixed(at, 1) + " s";
         rs.images.push_back({folder + "/execution.png", "robot execution snapshots",
                              "The " + robot_title + " executing the task, per subtask at its grasp, mid-manipulation and "
                              "release (Kang Fig. 90), one camera; at " + times + " of the plan.", 960});
       }
       if (!media.video.empty()) {
         rs.video = folder + "/execution.webm";
-        rs.video_caption = "The planned execution in real time (" + Fixed(t.plan.duration, 1) + " s, " +
-                           std::to_string(media.video_frames) + " frames at " + Fixed(options.video_fps, 0) +
+        rs.video_caption = "The planned execution in real time (" + FormatFixed(t.plan.duration, 1) + " s, " +
+                           std::to_string(media.video_frames) + " frames at " + FormatFixed(options.video_fps, 0) +
                            " fps); held objects ride in the robot hand.";
       }
       page.robots.push_back(std::move(rs));

@@ -8,18 +8,13 @@
 #include "sessions/contact_web_scene.h"
 #include "sessions/scene_builder.h"
 #include "sessions/translation_views.h"
+#include "core/error.h"
 
 namespace pbd {
 namespace {
 
 const char* kDot = "\xC2\xB7";     // ·
 const char* kArrow = "\xE2\x86\x92";  // →
-
-std::string Fixed(double v, int decimals) {
-  char buf[48];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
-}
 
 }  // namespace
 
@@ -84,7 +79,7 @@ render::ViewLegend MakeObjectMotionLegend(const SubtaskResult& subtask, const st
 
 render::ViewLegend MakeKeyFrameLegend(int frame, const std::string& what, double t) {
   render::ViewLegend legend;
-  legend.title = std::string("Frame ").append(std::to_string(frame)).append(" ").append(kDot).append(" ").append(what).append(" ").append(kDot).append(" ").append(Fixed(t, 2)).append(" s");
+  legend.title = std::string("Frame ").append(std::to_string(frame)).append(" ").append(kDot).append(" ").append(what).append(" ").append(kDot).append(" ").append(FormatFixed(t, 2)).append(" s");
   return legend;
 }
 
@@ -107,7 +102,7 @@ render::ViewLegend MakeRobotGraspLegend(const std::string& hand, const SubtaskTr
   legend.entries.push_back({"robot hand", kRobotBodyColor, render::LegendMarker::kSwatch});
   legend.entries.push_back({std::to_string(st.grasp.contacts.size()) + " contacts with their normals", kRobotContactColor,
                             render::LegendMarker::kDot});
-  legend.entries.push_back({object_id + (st.grasp.feasible ? ", \xCE\xB5 = " + Fixed(st.grasp.quality.epsilon, 4) : std::string()),
+  legend.entries.push_back({object_id + (st.grasp.feasible ? ", \xCE\xB5 = " + FormatFixed(st.grasp.quality.epsilon, 4) : std::string()),
                             HandObjectSceneOptions{}.object_color, render::LegendMarker::kSwatch});
   return legend;
 }
@@ -117,7 +112,7 @@ render::ViewLegend MakeExecutionLegend(const RobotPlan& plan, double t) {
   const TrajectoryPoint& p = plan.points[static_cast<std::size_t>(CalcExecutionState(plan, t).point)];
   render::ViewLegend legend;
   legend.title = std::string("Subtask ").append(std::to_string(p.subtask)).append(" ").append(kDot).append(" ").append(p.phase)
-                     .append(" ").append(kDot).append(" t = ").append(Fixed(t, 2)).append(" s");
+                     .append(" ").append(kDot).append(" t = ").append(FormatFixed(t, 2)).append(" s");
   return legend;
 }
 
