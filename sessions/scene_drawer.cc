@@ -39,7 +39,8 @@ render::Image SceneDrawer::DrawAnnotated(const render::Scene& scene, const rende
   data.labels = scene.labels;
   data.camera = camera;
   if (data.legend.corner == render::LegendCorner::kAuto) {
-    // What the legend should not hide: every mesh vertex, the capsules, points and lines.
+    // What the legend should not hide: each mesh sampled (up to ~4,000 vertices and as many
+    // triangle centroids), the capsules, points and lines.
     for (const render::SceneMesh& m : scene.meshes) {
       const std::size_t step = std::max<std::size_t>(1, m.vertices.size() / 4000);
       for (std::size_t i = 0; i < m.vertices.size(); i += step) data.keep_clear.push_back(m.X_WM * m.vertices[i].cast<double>());

@@ -168,9 +168,40 @@ TEST(RobotViewsTest, TheGripperPlansTheTaskAndItsLegendsSayWhatIsShown) {
       break;
     }
   }
-  // The execution scene: the arm and the gripper, the peg carried in the jaws above the receptacle.
+  // The execution scene: the arm, the gripper and the objects.
   const render::Scene mid = MidInsertionScene();
-  EXPECT_GE(mid.meshes.size(), 2u);
+  const auto find = [&](const std::string& name) -> const render::SceneMesh* {
+    for (const render::SceneMesh& m : mid.meshes)
+      if (m.name == name) return &m;
+    return nullptr;
+  };
+  const render::SceneMesh* receptacle = find("receptacle");
+  const render::SceneMesh* peg = find("peg");
+  const render::SceneMesh* left = find("left_jaw box");
+  const render::SceneMesh* right = find("right_jaw box");
+  ASSERT_TRUE(receptacle && peg && left && right);
+  int arm_links = 0;
+  for (const render::SceneMesh& m : mid.meshes) arm_links += m.name.rfind("link_", 0) == 0 ? 1 : 0;
+  EXPECT_GE(arm_links, 7);  // the PUMA's links 0-6, some of several pieces
+  // The manipulation's first state: the peg, grasped where it lay, between the two jaws — its
+  // axis (z of its frame, here along y_W) crosses the segment joining the jaws' centres inside its
+  // middle half.
+  const auto centre_W = [](const render::SceneMesh& m) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3f& v : m.vertices) c += v.cast<double>();
+    return Eigen::Vector3d(m.X_WM * (c / static_cast<double>(m.vertices.size())));
+  };
+  const Eigen::Vector3d a = centre_W(*left), u = centre_W(*right) - a;
+  const Eigen::Vector3d o = peg->X_WM.translation(), d = peg->X_WM.linear().col(2);
+  const Eigen::Vector3d n = u.cross(d).normalized();  // the common perpendicular of jaw segment and axis
+  EXPECT_LT(std::abs((o - a).dot(n)), 0.03);           // the axis passes within 3 cm of the jaw segment
+  // Where the axis crosses the jaws' line, in the plane of both: solve a + s u = o + r d.
+  Eigen::Matrix<double, 3, 2> A;
+  A << u, -d;
+  const Eigen::Vector2d sr = A.colPivHouseholderQr().solve(o - a);
+  EXPECT_GT(sr[0], 0.25);
+  EXPECT_LT(sr[0], 0.75);
+  EXPECT_GT(u.norm(), 0.02);  // the jaws open round the peg
 }
 
 void CheckRobotView(const render::Scene& scene, render::RendererKind kind, const std::string& golden, double margin) {
