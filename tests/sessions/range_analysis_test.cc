@@ -55,16 +55,22 @@ const TriangleMesh& MeshOf(const PipelineInputs& in, const std::string& id) {
   throw std::runtime_error("no object " + id);
 }
 
+// `pbd synth` of the Chapter 8 task with a simulated range image at every frame, written to
+// `path`; returns the synthesizer's truth for it.
+SynthesizedTask SynthChapter8WithVersion2Images(const std::filesystem::path& path) {
+  SynthOptions options;
+  options.scenario = "chapter8_peg_insertion";
+  options.range_images = "version2";
+  RunSynth(options, path);
+  return MakeTaskDemonstration(MakeScenarioParams("chapter8_peg_insertion"));
+}
+
 // Acceptance (issue 6): Version 2 tracking of the Chapter 8 task — the receptacle carried, then the
 // peg stood up into it (occluded by it) — from a simulated multibaseline-stereo image at every frame:
 // within 5 mm at every frame, never interpenetrating, both grasped objects identified.
 TEST(RangeAnalysisTest, Version2TracksEveryFrameOfTheChapter8Manipulations) {
   const std::filesystem::path dir = testing::MakeTempDir("range_v2");
-  SynthOptions options;
-  options.scenario = "chapter8_peg_insertion";
-  options.range_images = "version2";
-  RunSynth(options, dir / "c8.json");
-  const SynthesizedTask truth = MakeTaskDemonstration(MakeScenarioParams("chapter8_peg_insertion"));
+  const SynthesizedTask truth = SynthChapter8WithVersion2Images(dir / "c8.json");
   const PipelineInputs in = LoadPipelineInputs(dir / "c8.json");
   const SessionResults r = RunPipeline(in, {}, FastParams(), PbdVersion());
   ASSERT_EQ(r.subtasks.size(), 2u);
@@ -103,11 +109,7 @@ TEST(RangeAnalysisTest, Version2TracksEveryFrameOfTheChapter8Manipulations) {
 // its grasp, the peg's insertion still tracks against the receptacle where subtask 1 put it.
 TEST(RangeAnalysisTest, ObjectsMovedByEarlierSubtasksAreWhereTheyWereLeft) {
   const std::filesystem::path dir = testing::MakeTempDir("range_placed");
-  SynthOptions options;
-  options.scenario = "chapter8_peg_insertion";
-  options.range_images = "version2";
-  RunSynth(options, dir / "c8.json");
-  const SynthesizedTask truth = MakeTaskDemonstration(MakeScenarioParams("chapter8_peg_insertion"));
+  const SynthesizedTask truth = SynthChapter8WithVersion2Images(dir / "c8.json");
   nlohmann::json rec = nlohmann::json::parse(testing::ReadFile(dir / "c8.json"));
   const int g1 = truth.truth.subtasks[0].grasp_frame;
   for (std::size_t f = static_cast<std::size_t>(g1); f < rec["frames"].size(); ++f) {
