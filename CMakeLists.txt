@@ -32,8 +32,11 @@ if(PBD_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(PBD_FUZZ)
-  # Coverage instrumentation for libFuzzer everywhere; only the fuzz targets link the fuzzer main.
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  # libFuzzer's coverage instrumentation (edge counters, comparison tracing) where the fuzz targets'
+  # inputs are parsed and first checked: the io layer and the core files named in
+  # core/CMakeLists.txt. Only the fuzz targets link the fuzzer main. Everywhere, it made the
+  # sanitizer pass's numeric tests ~2× slower than ASan + UBSan alone (docs/building.md).
+  set(PBD_FUZZ_COVERAGE -fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -11,3 +11,12 @@ find_package(Qhull REQUIRED)
 
 pbd_layer(pbd_core)
 target_link_libraries(pbd_core PUBLIC Eigen3::Eigen PRIVATE fcl embree NLopt::nlopt Qhull::qhull_r)
+if(PBD_FUZZ)
+  # The core files the fuzz targets reach straight after parsing (tests/fuzz/): mesh validation and
+  # surface sampling, range-image checks, the robot model's kinematics, and the contact web, VF
+  # mapping, taxonomy and oppositions of `pbd grasp`'s contacts. They get libFuzzer's coverage
+  # instrumentation; the rest of the layer does not (CMakeLists.txt, PBD_FUZZ_COVERAGE).
+  set_source_files_properties(mesh.cc surface_sampling.cc range_image.cc robot_model.cc contact_web.cc
+    virtual_finger.cc grasp_taxonomy.cc opposition_space.cc
+    PROPERTIES COMPILE_OPTIONS "${PBD_FUZZ_COVERAGE}")
+endif()

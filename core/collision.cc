@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <utility>
 
 #include <fcl/geometry/bvh/BVH_model.h>
@@ -221,22 +222,36 @@ double CollisionObject::CalcBoundsDistance(const Eigen::Vector3d& p_O) const {
 
 namespace {
 
-// Outward normal at p on triangle t: interpolated shading normals when the mesh has them.
-Eigen::Vector3d NormalAt(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& face_normals, int t,
-                         const Eigen::Vector3d& p) {
-  const Eigen::Vector3d& fn = face_normals[static_cast<size_t>(t)];
-  if (mesh.normals.empty()) return fn;
+// Barycentric coordinates of p (on or near triangle t's plane) in that triangle; nullopt for a
+// degenerate (zero-area) triangle.
+std::optional<Eigen::Vector3d> Barycentric(const TriangleMesh& mesh, int t, const Eigen::Vector3d& p) {
   const Eigen::Vector3i& f = mesh.triangles[static_cast<size_t>(t)];
   const Eigen::Vector3d a = mesh.vertices[f[0]], b = mesh.vertices[f[1]], c = mesh.vertices[f[2]];
   const Eigen::Vector3d n = (b - a).cross(c - a);
   const double area2 = n.squaredNorm();
-  if (area2 <= 0) return fn;
+  if (area2 <= 0) return std::nullopt;
   const double wa = n.dot((b - p).cross(c - p)) / area2;
   const double wb = n.dot((c - p).cross(a - p)) / area2;
-  const double wc = 1.0 - wa - wb;
-  const Eigen::Vector3d s = wa * mesh.normals[f[0]] + wb * mesh.normals[f[1]] + wc * mesh.normals[f[2]];
+  return Eigen::Vector3d(wa, wb, 1.0 - wa - wb);
+}
+
+// Outward normal on triangle t at barycentric w: interpolated shading normals when the mesh has
+// them (and the triangle has an area), else the face normal.
+Eigen::Vector3d ShadingNormal(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& face_normals, int t,
+                              const std::optional<Eigen::Vector3d>& w) {
+  const Eigen::Vector3d& fn = face_normals[static_cast<size_t>(t)];
+  if (mesh.normals.empty() || !w) return fn;
+  const Eigen::Vector3i& f = mesh.triangles[static_cast<size_t>(t)];
+  const Eigen::Vector3d s = (*w)[0] * mesh.normals[f[0]] + (*w)[1] * mesh.normals[f[1]] + (*w)[2] * mesh.normals[f[2]];
   // Split normals at a sharp edge can cancel; the face normal is the safe answer there.
   return s.norm() > 0.5 ? Eigen::Vector3d(s.normalized()) : fn;
+}
+
+// Outward normal at p on triangle t.
+Eigen::Vector3d NormalAt(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& face_normals, int t,
+                         const Eigen::Vector3d& p) {
+  if (mesh.normals.empty()) return face_normals[static_cast<size_t>(t)];
+  return ShadingNormal(mesh, face_normals, t, Barycentric(mesh, t, p));
 }
 
 // The contact normal at p_OQ, the object point nearest the query point p_OS outside the object:
@@ -251,16 +266,10 @@ Eigen::Vector3d ContactNormalAt(const TriangleMesh& mesh, const std::vector<Eige
   const Eigen::Vector3d d = p_OS - p_OQ;
   const double len = d.norm();
   if (!(len > 1e-9)) return NormalAt(mesh, face_normals, t, p_OQ);
-  const Eigen::Vector3i& f = mesh.triangles[static_cast<size_t>(t)];
-  const Eigen::Vector3d a = mesh.vertices[f[0]], b = mesh.vertices[f[1]], c = mesh.vertices[f[2]];
-  const Eigen::Vector3d nf = (b - a).cross(c - a);
-  const double area2 = nf.squaredNorm();
-  if (area2 <= 0) return d / len;
-  const double wa = nf.dot((b - p_OQ).cross(c - p_OQ)) / area2;
-  const double wb = nf.dot((c - p_OQ).cross(a - p_OQ)) / area2;
-  const double wc = 1.0 - wa - wb;
+  const std::optional<Eigen::Vector3d> w = Barycentric(mesh, t, p_OQ);
   constexpr double kOnBoundary = 1e-6;  // barycentric
-  return std::min({wa, wb, wc}) <= kOnBoundary ? Eigen::Vector3d(d / len) : NormalAt(mesh, face_normals, t, p_OQ);
+  if (!w || w->minCoeff() <= kOnBoundary) return d / len;
+  return ShadingNormal(mesh, face_normals, t, w);
 }
 
 SurfaceDistance Query(const CollisionObject::Impl& impl, const fcl::CollisionGeometryd& shape, const Transform& tf) {

@@ -225,16 +225,17 @@ HandPoseAdjustment AdjustHandPose(const HandModel& model, const HandJoints& q, c
     double objective;
     int step;  // angle = step * angle_step
     int axis;
+    Eigen::Matrix3d R;  // the rotation about the sensor (identity for step 0)
   };
   const std::vector<Eigen::Vector3d>& axes = IcosahedronAxes();
   const int steps = static_cast<int>(std::floor(params.max_angle / params.angle_step + 1e-9));
   std::vector<Candidate> candidates;
   candidates.reserve(static_cast<size_t>(steps) * axes.size() + 1);
-  candidates.push_back({objective(Eigen::Matrix3d::Identity()), 0, 0});
+  candidates.push_back({objective(Eigen::Matrix3d::Identity()), 0, 0, Eigen::Matrix3d::Identity()});
   for (int a = 0; a < static_cast<int>(axes.size()); ++a) {
     for (int k = 1; k <= steps; ++k) {
       const Eigen::Matrix3d R = Eigen::AngleAxisd(k * params.angle_step, axes[a]).toRotationMatrix();
-      candidates.push_back({objective(R), k, a});
+      candidates.push_back({objective(R), k, a, R});
     }
   }
   out.orientations_evaluated = static_cast<int>(candidates.size());
@@ -247,18 +248,14 @@ HandPoseAdjustment AdjustHandPose(const HandModel& model, const HandJoints& q, c
     if (x.step != y.step) return x.step < y.step;
     return x.axis < y.axis;
   });
-  const auto rotation = [&](const Candidate& c) -> Eigen::Matrix3d {
-    return c.step == 0 ? Eigen::Matrix3d::Identity()
-                       : Eigen::Matrix3d(Eigen::AngleAxisd(c.step * params.angle_step, axes[c.axis]).toRotationMatrix());
-  };
   const auto take = [&](const Candidate& c) {
-    out.X_WH = rotated(rotation(c));
+    out.X_WH = rotated(c.R);
     out.angle = c.step * params.angle_step;
     out.axis_W = c.step == 0 ? Eigen::Vector3d::UnitZ() : axes[c.axis];
     out.objective_after = c.objective;
   };
   for (const Candidate& c : candidates) {
-    const Eigen::Isometry3d X = rotated(rotation(c));
+    const Eigen::Isometry3d X = rotated(c.R);
     ++out.collision_checks;
     if (c.step == 0 ? out.penetrating_before : Penetrates(object, parts, X_OW * X, &scratch, &first_part)) continue;
     out.found = true;
@@ -274,7 +271,7 @@ HandPoseAdjustment AdjustHandPose(const HandModel& model, const HandJoints& q, c
   const Candidate* best = nullptr;
   for (const Candidate& c : candidates) {
     double deepest = 0;
-    const double sum = c.objective + kPenetrationWeight * ApproxPenetration(object, parts, X_OW * rotated(rotation(c)), &deepest);
+    const double sum = c.objective + kPenetrationWeight * ApproxPenetration(object, parts, X_OW * rotated(c.R), &deepest);
     if (c.step == 0) out.penetration_before = deepest;
     if (sum < best_sum) {
       best_sum = sum;

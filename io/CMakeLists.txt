@@ -14,3 +14,6 @@ target_link_libraries(pbd_io PUBLIC pbd_core PRIVATE nlohmann_json::nlohmann_jso
   opencv_core opencv_imgcodecs opencv_imgproc urdfdom::urdfdom_model tinyxml2::tinyxml2)
 target_include_directories(pbd_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(pbd_io PRIVATE PBD_ASSET_DIR="${PBD_ASSET_DIR}" PBD_SHARED_DATA_DIR="${PBD_SHARED_DATA_DIR}")
+if(PBD_FUZZ)
+  target_compile_options(pbd_io PRIVATE ${PBD_FUZZ_COVERAGE})
+endif()

@@ -69,5 +69,6 @@ if(PBD_NODE)
   add_test(NAME browser.report
     COMMAND ${PBD_NODE} ${PROJECT_SOURCE_DIR}/tests/browser/report.test.mjs $<TARGET_FILE:pbd>
             ${PROJECT_BINARY_DIR}/test_tmp/browser_report ${PROJECT_SOURCE_DIR})
-  set_tests_properties(browser.report PROPERTIES LABELS browser TIMEOUT 600)
+  # COST: ctest starts it first (a fresh build tree has no timings), not last beside an idle core.
+  set_tests_properties(browser.report PROPERTIES LABELS browser TIMEOUT 600 COST 1000)
 endif()

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/units.h"
+
 namespace pbd::testing {
 
 std::filesystem::path SourceDir() { return PBD_SOURCE_DIR; }
@@ -49,7 +51,7 @@ std::vector<Eigen::Matrix3d> InjectedOrientationErrors() {
   std::vector<Eigen::Matrix3d> out;
   for (const Eigen::Vector3d& axis : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 1).normalized(),
                                       Eigen::Vector3d(-1, 1, 0).normalized(), Eigen::Vector3d(0, 0, 1)}) {
-    for (double degrees : {5.0, 10.0}) out.push_back(Eigen::AngleAxisd(degrees * 3.14159265358979323846 / 180, axis).toRotationMatrix());
+    for (double degrees : {5.0, 10.0}) out.push_back(Eigen::AngleAxisd(DegToRad(degrees), axis).toRotationMatrix());
   }
   return out;
 }
