@@ -1,20 +1,22 @@
 #include "core/demo_synthesizer.h"
 
 #include <algorithm>
-#include <limits>
-#include <optional>
 #include <cmath>
 
 #include "core/error.h"
+#include "core/grasp_synthesizer.h"
+#include "core/primitive_shapes.h"
 #include "core/seeded_random.h"
 #include "core/units.h"
 
 namespace pbd {
 namespace {
 
+constexpr double kPalmApproach = 0.15;  // m: the reach's Bézier control point, dorsal of the grasp
+
 double Ramp(double t, double t0, double t1) { return MinimumJerk((t - t0) / (t1 - t0)); }
 
-// Joint postures: relaxed open hand, preshape for a cylinder of the given radius, and wrap.
+// The relaxed open hand of the approach and the departure.
 HandJoints OpenPosture() {
   HandJoints q = HandJoints::Zero();
   q[kThumbCmcFlex] = DegToRad(10);
@@ -26,111 +28,6 @@ HandJoints OpenPosture() {
     q[kIndexPip + 4 * f] = DegToRad(15);
   }
   CoupleDipsToPips(&q);
-  return q;
-}
-
-HandJoints PreshapePosture() {
-  HandJoints q = HandJoints::Zero();
-  q[kThumbCmcFlex] = DegToRad(20);
-  q[kThumbCmcAbd] = DegToRad(45);
-  q[kThumbMcp] = DegToRad(10);
-  q[kThumbIp] = DegToRad(5);
-  q[kIndexAbd] = DegToRad(5);
-  q[kRingAbd] = DegToRad(3);
-  q[kLittleAbd] = DegToRad(6);
-  for (int f = 0; f < 4; ++f) {
-    q[kIndexMcp + 4 * f] = DegToRad(15);
-    q[kIndexPip + 4 * f] = DegToRad(25);
-  }
-  CoupleDipsToPips(&q);
-  return q;
-}
-
-// Smallest clearance (m) between the given segments' capsules and an upright cylinder (axis
-// along O's z through its origin, z in [0, height]) — negative when they interpenetrate. Capsule
-// axes are sampled at five points; a sample beyond the cylinder's ends counts as clear.
-double CylinderClearance(const HandPose& pose, const Eigen::Isometry3d& X_OH, int first_segment,
-                         int last_segment, double radius, double height) {
-  double clearance = std::numeric_limits<double>::infinity();
-  for (int i = first_segment; i <= last_segment; ++i) {
-    const PosedSegment& s = pose.segments[static_cast<size_t>(i)];
-    for (int k = 0; k <= 4; ++k) {
-      const Eigen::Vector3d p_OQ = X_OH * (s.p_HA + (k / 4.0) * (s.p_HB - s.p_HA));
-      if (p_OQ.z() < 0 || p_OQ.z() > height) continue;
-      clearance = std::min(clearance, std::hypot(p_OQ.x(), p_OQ.y()) - radius - s.radius);
-    }
-  }
-  return clearance;
-}
-
-constexpr double kContactClearance = 0.001;  // m: "touching" below this
-constexpr double kLimitMargin = DegToRad(3);  // synthesized postures stay this far inside the limits
-
-// The thumb's carpometacarpal posture nearest the preshape (on a 2.5° grid; ties: the first found,
-// flexion then abduction ascending) whose metacarpal, proximal and distal segments clear the
-// cylinder; nullopt when none does.
-std::optional<HandJoints> FindClearThumb(const HandModel& model, const HandJoints& preshape,
-                                         const Eigen::Isometry3d& X_OH, double radius, double height) {
-  constexpr double kGrid = DegToRad(2.5);
-  double best = std::numeric_limits<double>::infinity();
-  std::optional<HandJoints> best_q;
-  const JointLimit& lf = model.limit(kThumbCmcFlex);
-  const JointLimit& la = model.limit(kThumbCmcAbd);
-  for (double flex = lf.lower + kLimitMargin; flex <= lf.upper - kLimitMargin + 1e-12; flex += kGrid) {
-    for (double abd = la.lower + kLimitMargin; abd <= la.upper - kLimitMargin + 1e-12; abd += kGrid) {
-      HandJoints trial = preshape;
-      trial[kThumbCmcFlex] = flex;
-      trial[kThumbCmcAbd] = abd;
-      const double d = std::hypot(flex - preshape[kThumbCmcFlex], abd - preshape[kThumbCmcAbd]);
-      if (d >= best) continue;
-      if (CylinderClearance(model.CalcForwardKinematics(trial), X_OH, 0, 2, radius, height) < kContactClearance) {
-        continue;
-      }
-      best = d;
-      best_q = trial;
-    }
-  }
-  return best_q;
-}
-
-// Wrap posture: starting from the preshape, flex each digit's joints proximal to distal until that
-// digit touches the cylinder (the wrapping behaviour of Kang §7.7.3 applied to the human hand).
-// DIP follows PIP by the §3.1 coupling.
-HandJoints WrapPosture(const HandModel& model, const HandJoints& preshape, const Eigen::Isometry3d& X_OH,
-                       double radius, double height) {
-  constexpr double kStep = DegToRad(0.5);
-  HandJoints q = preshape;
-  if (const std::optional<HandJoints> thumb = FindClearThumb(model, q, X_OH, radius, height)) q = *thumb;
-  // Each digit: first its two proximal flexion joints together (MCP and PIP; the thumb's MCP and
-  // IP), in equal steps, until any of its segments touches; then the distal of the two alone
-  // until the segments it moves touch. Joints stop kLimitMargin inside their limits.
-  for (int digit = 0; digit < kNumDigits; ++digit) {
-    const int base = digit == 0 ? kThumbMcp : kIndexMcp + 4 * (digit - 1);
-    const int first_segment = digit * kSegmentsPerDigit + (digit == 0 ? 1 : 0);
-    const int last_segment = digit * kSegmentsPerDigit + kSegmentsPerDigit - 1;
-    const auto clearance = [&](const HandJoints& trial, int from_segment) {
-      return CylinderClearance(model.CalcForwardKinematics(trial), X_OH, from_segment, last_segment, radius, height);
-    };
-    const auto within = [&](const HandJoints& trial, int dof) {
-      return trial[dof] <= model.limit(dof).upper - kLimitMargin;
-    };
-    const auto flexed = [&](HandJoints trial, bool proximal) {
-      if (proximal) trial[base] += kStep;
-      trial[base + 1] += kStep;
-      if (digit > 0) trial[base + 2] = EstimateDipFromPip(trial[base + 1]);
-      return trial;
-    };
-    for (HandJoints next = flexed(q, true); within(next, base) && within(next, base + 1) &&
-                                            clearance(next, first_segment) >= kContactClearance;
-         next = flexed(next, true)) {
-      q = next;
-    }
-    for (HandJoints next = flexed(q, false);
-         within(next, base + 1) && clearance(next, first_segment + 1) >= kContactClearance;
-         next = flexed(next, false)) {
-      q = next;
-    }
-  }
   return q;
 }
 
@@ -157,31 +54,21 @@ Demonstration MakePickAndPlaceDemonstration(const PickAndPlaceParams& p) {
                      FormatNumber(p.object_radius));
   }
 
-  // Grasp geometry (hand frame H: x distal, y radial/thumb, z dorsal; docs/hand-model.md):
-  // the cylinder's axis runs along y_H, the palm faces the cylinder (−z_H towards its axis).
-  // World: table at z = 0, object upright, the hand to the object's −y side, fingers along +x.
-  Eigen::Matrix3d R_WH;
-  R_WH.col(0) = Eigen::Vector3d::UnitX();   // distal
-  R_WH.col(1) = Eigen::Vector3d::UnitZ();   // radial: thumb up
-  R_WH.col(2) = -Eigen::Vector3d::UnitY();  // dorsal: away from the object
-  // The palm's effective contact point (§5.4.1) rests 2 mm from the cylinder's side at half its
-  // height, on the hand's side of the object (−y).
+  // The grasp (Kang §5.7.1 Table 7 expt 2, the type 2 coal-hammer grasp of the 3.3 cm cylinder):
+  // core/grasp_synthesizer's, posed on this cylinder — the hand to the object's −y side, palm
+  // facing +y_W, fingers along +x_W, thumb up (y_H = +z_W) and abducted; the digits closed round
+  // the cylinder from its preshape (§7.7.3 wrapping applied to the human hand).
   const HandModel model = HandModel::Make(p.hand);
+  const SyntheticGrasp grasp = MakeSyntheticGrasp(model, SyntheticGraspKind::kCoalHammerType2,
+                                                  MakeCylinder(p.object_radius, p.object_height));
+  const Eigen::Isometry3d X_OH = grasp.X_WO.inverse() * grasp.X_WH;
+  const Eigen::Matrix3d R_WH = X_OH.linear();
   const HandJoints q_open = OpenPosture();
-  const HandJoints q_pre = PreshapePosture();
-  // The palm stands off as little as lets the thumb's metacarpal and thenar clear the object
-  // (1 mm steps from 2 mm; the thumb posture is then the clear one nearest the preshape).
-  const Eigen::Vector3d p_HP = model.CalcForwardKinematics(q_pre).p_HP;
-  Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();
-  X_OH.linear() = R_WH;
-  for (double standoff = 0.002; standoff <= 0.05; standoff += 0.001) {
-    X_OH.translation() = Eigen::Vector3d(0, -(p.object_radius + standoff), 0.5 * p.object_height) - R_WH * p_HP;
-    if (FindClearThumb(model, q_pre, X_OH, p.object_radius, p.object_height)) break;
-  }
+  const HandJoints& q_pre = grasp.preshape;
+  const HandJoints& q_wrap = grasp.q;
   const Eigen::Vector3d p_OH_grasp = X_OH.translation();
   const Eigen::Vector3d p_WH_grasp_start = p.p_WO_start + p_OH_grasp;
   const Eigen::Vector3d p_WH_grasp_goal = p.p_WO_goal + p_OH_grasp;
-  const HandJoints q_wrap = WrapPosture(model, q_pre, X_OH, p.object_radius, p.object_height);
   // Departure: back away along −z_H... i.e. along +dorsal, and up.
   const Eigen::Vector3d p_WH_end = p_WH_grasp_goal + 0.15 * R_WH.col(2) + Eigen::Vector3d(0, 0, 0.10);
   // Initial orientation: palm down-ish, rotated 60° about world z from the grasp orientation.
@@ -220,8 +107,11 @@ Demonstration MakePickAndPlaceDemonstration(const PickAndPlaceParams& p) {
     Eigen::Vector3d p_WO = p.p_WO_start;
     if (t <= tm.reach_end) {
       const double s = Ramp(t, 0, tm.reach_end);
-      // Reach: straight line with a slight upward bow; orientation turns towards the grasp.
-      p_WH = p.p_WH_start + s * (p_WH_grasp_start - p.p_WH_start) +
+      // Reach: a quadratic Bézier whose control point stands kPalmApproach behind the grasp
+      // position (dorsal), so the hand arrives palm first, along the palm's normal (the §7.7.2
+      // approach vector), with a slight upward bow; orientation turns towards the grasp.
+      const Eigen::Vector3d p_WH_control = p_WH_grasp_start + kPalmApproach * R_WH.col(2);
+      p_WH = (1 - s) * (1 - s) * p.p_WH_start + 2 * (1 - s) * s * p_WH_control + s * s * p_WH_grasp_start +
              Eigen::Vector3d(0, 0, 0.05 * std::sin(kPi * s));
       q_WH = q_start.slerp(MinimumJerk((t - 0.1 * tm.reach_end) / (0.85 * tm.reach_end)), q_grasp);
       // Preshape in parallel with transport (§4.2.1), opening then shaping.
@@ -257,11 +147,17 @@ Demonstration MakePickAndPlaceDemonstration(const PickAndPlaceParams& p) {
     const Eigen::AngleAxisd tremor(p.tremor_angle * tremor_axis.norm(),
                                    tremor_axis.norm() > 0 ? tremor_axis.normalized()
                                                           : Eigen::Vector3d::UnitX().eval());
+    // A joint at its limit (the wrapped thumb's MCP rests at 0°) trembles inside it only; a DIP
+    // follows its PIP's tremor by the §3.1 coupling (the wrap's DIPs close beyond ⅔ PIP).
+    const HandJoints q_steady = f.q;
     for (int d = 0; d < kNumHandDofs; ++d) {
-      if (d % 4 == 3 && d > kThumbIp) continue;  // DIP follows PIP
-      f.q[d] += p.tremor_angle * noise.Normal();
+      if (d % 4 == 3 && d > kThumbIp) continue;
+      f.q[d] = std::clamp(f.q[d] + p.tremor_angle * noise.Normal(), model.limit(d).lower, model.limit(d).upper);
     }
-    CoupleDipsToPips(&f.q);
+    for (int pip = kIndexPip; pip < kNumHandDofs; pip += 4) {
+      const double dip = q_steady[pip + 1] + EstimateDipFromPip(f.q[pip]) - EstimateDipFromPip(q_steady[pip]);
+      f.q[pip + 1] = std::clamp(dip, model.limit(pip + 1).lower, model.limit(pip + 1).upper);
+    }
     f.X_WH = Eigen::Isometry3d::Identity();
     f.X_WH.linear() = (tremor * q_WH).normalized().toRotationMatrix();
     f.X_WH.translation() = p_WH;

@@ -40,8 +40,10 @@ struct PickAndPlaceParams {
   HandModelParams hand;
 };
 
-/// A pick-and-place of an upright cylinder with a cylindrical power grasp. The object has
-/// before/after poses and a pose at every frame (it moves with the hand while grasped).
+/// A pick-and-place of an upright cylinder with a type 2 coal-hammer grasp — Kang's grasp of the
+/// 3.3 cm cylinder (§5.7.1 Table 7 expt 2: the thumb abducted and touching), as
+/// MakeSyntheticGrasp poses it. The object has before/after poses and a pose at every frame (it
+/// moves with the hand while grasped). Joint tremor stays inside the hand model's limits.
 Demonstration MakePickAndPlaceDemonstration(const PickAndPlaceParams& params);
 
 /// Minimum-jerk position profile s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ for τ clamped to [0, 1].

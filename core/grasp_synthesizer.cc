@@ -304,6 +304,7 @@ std::optional<SyntheticGrasp> MakeFingertipSyntheticGrasp(const HandModel& model
   g.intended = IntendedGraspLabel(kind);
   g.mesh = mesh;
   g.q = f.q;
+  g.preshape = q_nominal;
   g.X_WH = f.X_OH;  // X_WO = identity
   return g;
 }
@@ -445,6 +446,7 @@ SyntheticGrasp MakeSyntheticGrasp(const HandModel& model, SyntheticGraspKind kin
     if (!found) X_WH.translation() = p_WH0;
   }
   g.X_WH = X_WH;
+  g.preshape = start;
   g.q = Close(model, start, X_WH, object, spec.close, params);
   return g;
 }

@@ -42,6 +42,9 @@ struct SyntheticGrasp {
   SyntheticGraspKind kind = SyntheticGraspKind::kCylindricalPower;
   GraspLabel intended;
   HandJoints q = HandJoints::Zero();                   ///< rad
+  /// The open posture the digits closed from (rad): the kind's preshape with the thumb placed; the
+  /// fingertip kinds: the fingertip solver's nominal posture.
+  HandJoints preshape = HandJoints::Zero();
   Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();  ///< palm frame H in W
   TriangleMesh mesh;                                   ///< the object in O
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();

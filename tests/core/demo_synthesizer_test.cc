@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/hand_contacts.h"
+#include "core/primitive_shapes.h"
+#include "core/units.h"
 
 namespace pbd {
 namespace {
@@ -62,7 +65,7 @@ TEST(DemoSynthesizerTest, PickAndPlaceHasKnownPhases) {
 
 // The wrap closes each finger until it touches the cylinder and never into it (Kang §7.7.3's
 // wrapping applied to the human hand): every capsule clears the surface, every fingertip of the
-// four fingers is within 3 mm of it.
+// four fingers is within 3 mm of it; the palm and the thumb touch it.
 TEST(DemoSynthesizerTest, GraspWrapsTheCylinderWithoutInterpenetration) {
   PickAndPlaceParams p;
   p.tremor_position = 0;
@@ -86,9 +89,14 @@ TEST(DemoSynthesizerTest, GraspWrapsTheCylinderWithoutInterpenetration) {
     const Eigen::Vector3d p_OB = X_OH * distal.p_HB;
     EXPECT_LT(std::hypot(p_OB.x(), p_OB.y()) - p.object_radius - distal.radius, 0.003) << "finger " << finger + 1;
   }
-  // The palm faces the object: its contact point lies within 1.5 cm of the surface.
-  const Eigen::Vector3d p_OP = X_OH * pose.p_HP;
-  EXPECT_LT(std::hypot(p_OP.x(), p_OP.y()) - p.object_radius, 0.015);
+  // A type 2 coal-hammer grasp (Kang §5.7.1): the palm and the abducted thumb touch the cylinder
+  // too, within the §6.3.3 tolerance.
+  const HandContacts c = CalcHandContacts(model, f.q, f.X_WH, CollisionObject::Make(MakeCylinder(p.object_radius, p.object_height), "cylinder"),
+                                          f.objects[0].X_WO);
+  EXPECT_TRUE(c.parts[0].touching);
+  EXPECT_TRUE(c.parts[3].touching);  // the thumb's distal segment
+  EXPECT_FALSE(c.penetrating);
+  EXPECT_GT(c.thumb_abduction, DegToRad(45));
 }
 
 TEST(DemoSynthesizerTest, SeededTremorIsDeterministic) {

@@ -68,7 +68,7 @@ PipelineInputs* PipelineAdjustmentTest::base_ = nullptr;
 int PipelineAdjustmentTest::frame_ = 0;
 Eigen::Isometry3d PipelineAdjustmentTest::X_WO_ = Eigen::Isometry3d::Identity();
 
-// 1 cm in: a free orientation exists but only 44.9° away and farther from the object — not a
+// 1 cm in: a free orientation exists but only 57.5° away and farther from the object — not a
 // tracker error's size; the tracked pose is kept and recognised, with a warning.
 TEST_F(PipelineAdjustmentTest, AFarRotationAwayFromTheObjectIsNotApplied) {
   const PushedRun run = Pushed(0.01);
@@ -82,22 +82,22 @@ TEST_F(PipelineAdjustmentTest, AFarRotationAwayFromTheObjectIsNotApplied) {
   EXPECT_THAT(run.result.warnings, Contains(FramePrefix() + "the hand model penetrates 'cylinder' (tracker or glove error)"));
 }
 
-// 2.5 cm in: no orientation within 60° is free, and the least-penetrating one is no shallower
+// 3 cm in: no orientation within 60° is free, and the least-penetrating one is no shallower
 // than the tracked pose: nothing is applied, and the report says why.
 TEST_F(PipelineAdjustmentTest, NoFreeAndNoShallowerOrientationKeepsTheTrackedPose) {
-  const PushedRun run = Pushed(0.025);
+  const PushedRun run = Pushed(0.03);
   ASSERT_TRUE(run.result.grasp.has_value());
   EXPECT_EQ(run.result.grasp->adjustment_angle, 0.0);
   EXPECT_THAT(run.result.warnings, Contains(FramePrefix() + "no orientation within 60° frees the hand from 'cylinder'"));
   EXPECT_THAT(run.result.warnings, Not(Contains(HasSubstr("interpenetration penalised"))));
 }
 
-// 3 cm in: no orientation is free, but one with interpenetration penalised is shallower than the
+// 4 cm in: no orientation is free, but one with interpenetration penalised is shallower than the
 // tracked pose: it is applied (and said so, with both depths), and the contacts are the adjusted
 // pose's — the hand turned by the recorded angle about the recorded axis through the sensor
 // point (the palm frame's origin, docs/sessions.md).
 TEST_F(PipelineAdjustmentTest, APenalisedShallowerOrientationIsAppliedAndItsDepthsReported) {
-  const PushedRun run = Pushed(0.03);
+  const PushedRun run = Pushed(0.04);
   ASSERT_TRUE(run.result.grasp.has_value());
   const GraspRecognition& g = *run.result.grasp;
   EXPECT_GT(g.adjustment_angle, 0.0);
