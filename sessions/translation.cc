@@ -402,7 +402,10 @@ Eigen::Isometry3d CalcHumanToRobotHand(const HandModel& human, const RobotModel&
   X_HP.linear().col(0) = x;
   X_HP.linear().col(1) = z.cross(x);
   X_HP.linear().col(2) = z;
+  // Kang §7.7.1: the pivot is "a point on the surface of the palm between the fingers" — on the
+  // human palm, the point of its volar plane (through p_HP) at the MCP row, midway across it.
   X_HP.translation() = pose.p_HP;
+  X_HP.translation().x() = 0.5 * (pose.p_HJ[1][0].x() + pose.p_HJ[4][0].x());
   return X_HP * CalcPivotInBase(hand).inverse();
 }
 

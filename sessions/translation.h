@@ -125,8 +125,10 @@ RobotSystemOptions ResolveRobotTarget(const RobotTarget& target, const std::file
 std::string CalcRobotDigest(const RobotTarget& target, const RobotSystemOptions& resolved);
 
 /// Kang §7.5: the robot hand's base relative to the human hand frame H when the robot's pivot frame
-/// sits on the human palm's pivot (centre of the volar palm surface, z out of the palm, x from the
-/// thumb across to the fingers): the fixed relative pose the pregrasp starts from.
+/// sits on the human palm's pivot — §7.7.1's "point on the surface of the palm between the
+/// fingers": the volar palm plane's point at the MCP row, midway between the index and little
+/// MCPs (the palm's effective point p_HP moved distally to the MCP row), z out of the palm, x from
+/// the thumb across to the fingers: the fixed relative pose the pregrasp starts from.
 Eigen::Isometry3d CalcHumanToRobotHand(const HandModel& human, const RobotModel& hand);
 
 }  // namespace pbd

@@ -74,8 +74,9 @@ TEST(RobotSystemTest, BadChoicesAreClearErrors) {
 }
 
 TEST(RobotSystemTest, HumanToRobotHandPutsThePivotOnThePalm) {
-  // Kang §7.5: the robot's pivot frame on the human palm's: origin at the palm's effective contact
-  // point, z along its outward volar normal.
+  // Kang §7.5, §7.7.1: the robot's pivot frame on the human palm's: origin on the palm's volar
+  // plane between the fingers (the MCP row's middle, p_HP moved distally to it), z along the
+  // outward volar normal.
   const HandModel human = HandModel::Make({});
   const std::unique_ptr<RobotSystem> robot = RobotSystem::Load({});
   const Eigen::Isometry3d X_HB = CalcHumanToRobotHand(human, robot->hand());
@@ -84,7 +85,9 @@ TEST(RobotSystemTest, HumanToRobotHandPutsThePivotOnThePalm) {
       X_HB * robot->hand().CalcLinkPoses(robot->hand().MidPositions())[static_cast<std::size_t>(hand.pivot_link)] *
       hand.X_LP;
   const HandPose pose = human.CalcForwardKinematics(HandJoints::Zero());
-  EXPECT_LT((X_HP.translation() - pose.p_HP).norm(), 1e-12);
+  const Eigen::Vector3d p_H_between(0.5 * (pose.p_HJ[1][0].x() + pose.p_HJ[4][0].x()), pose.p_HP.y(), pose.p_HP.z());
+  EXPECT_LT((X_HP.translation() - p_H_between).norm(), 1e-12);
+  EXPECT_NEAR(p_H_between.x() - pose.p_HP.x(), 0.0385, 0.0005);  // distal of the palm's centre, at HL 18.9 cm
   EXPECT_TRUE(X_HP.linear().col(2).isApprox(pose.n_HP.normalized(), 1e-12));
   // x runs from the thumb towards the fingers: positive along the hand's distal axis.
   EXPECT_GT(X_HP.linear().col(0).x(), 0.5);
