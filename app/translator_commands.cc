@@ -1,6 +1,5 @@
 #include "app/translator_commands.h"
 
-#include <cstdio>
 #include <iostream>
 #include <sstream>
 #include <vector>
@@ -19,16 +18,6 @@ struct TranslatorCommands {
   std::string session, out, arm = "puma560", hand = "utah_mit_hand", arm_base, mount, renderer = "egl";
   bool no_images = false;
 };
-
-namespace {
-
-std::string Fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
-}  // namespace
 
 RobotSystemOptions MakeRobotSystemOptions(const std::string& arm, const std::string& hand, const std::string& arm_base,
                                           const std::string& mount) {
@@ -106,19 +95,19 @@ int RunTranslatorCommand(const TranslatorCommands& c) {
     std::cout << "subtask " << st.subtask << ": " << st.grasp_label << " on '" << st.object_id << "' → "
               << RobotGraspKindName(st.grasp.kind) << " grasp, ";
     if (st.grasp.feasible) {
-      std::cout << st.grasp.contacts.size() << " contacts, ε " << Fixed(st.grasp.quality.epsilon, 3) << ", manipulability "
-                << Fixed(st.grasp.quality.manipulability, 5) << ", penetration " << Fixed(st.grasp.max_penetration * 1000, 2)
+      std::cout << st.grasp.contacts.size() << " contacts, ε " << FormatFixed(st.grasp.quality.epsilon, 3) << ", manipulability "
+                << FormatFixed(st.grasp.quality.manipulability, 5) << ", penetration " << FormatFixed(st.grasp.max_penetration * 1000, 2)
                 << " mm";
     } else {
       std::cout << "infeasible: " << st.grasp.reason;
     }
-    std::cout << " (" << Fixed(st.mapping_ms, 1) << " ms)\n";
+    std::cout << " (" << FormatFixed(st.mapping_ms, 1) << " ms)\n";
   }
   if (t.plan.feasible) {
-    std::cout << "plan: feasible, " << t.plan.points.size() << " states, " << Fixed(t.plan.duration, 2) << " s, "
-              << t.plan.skills.size() << " skill call(s); arm base at " << Fixed(t.X_WA.translation().x(), 3) << ", "
-              << Fixed(t.X_WA.translation().y(), 3) << ", " << Fixed(t.X_WA.translation().z(), 3) << " m"
-              << (t.arm_placed_automatically ? " (automatic)" : "") << ", hand mounted " << t.mount << " (" << Fixed(t.planning_ms, 0) << " ms)\n";
+    std::cout << "plan: feasible, " << t.plan.points.size() << " states, " << FormatFixed(t.plan.duration, 2) << " s, "
+              << t.plan.skills.size() << " skill call(s); arm base at " << FormatFixed(t.X_WA.translation().x(), 3) << ", "
+              << FormatFixed(t.X_WA.translation().y(), 3) << ", " << FormatFixed(t.X_WA.translation().z(), 3) << " m"
+              << (t.arm_placed_automatically ? " (automatic)" : "") << ", hand mounted " << t.mount << " (" << FormatFixed(t.planning_ms, 0) << " ms)\n";
   } else {
     std::cout << "plan: infeasible: " << t.plan.reason << "\n";
   }

@@ -1,6 +1,5 @@
 #include "app/vision_commands.h"
 
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -24,12 +23,6 @@ struct VisionCommands {
 };
 
 namespace {
-
-std::string Fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
 
 DotGrid ParseGrid(const std::string& text, double spacing_cm, double radius_cm, double margin_cm) {
   DotGrid g;
@@ -86,14 +79,14 @@ int RunVisionCommand(const VisionCommands& c) {
     const RigFile rig = CalibrateFromImages(images, grid, c.reference, c.calibrate_out);
     const RigCalibrationInfo& k = *rig.calibration;
     std::cout << "calibrated " << rig.rig.cameras.size() << " cameras from " << k.views << " views: reprojection RMS "
-              << Fixed(k.rms_error_px, 3) << " px, max " << Fixed(k.max_error_px, 3) << " px\n";
+              << FormatFixed(k.rms_error_px, 3) << " px, max " << FormatFixed(k.max_error_px, 3) << " px\n";
     for (std::size_t i = 0; i < rig.rig.cameras.size(); ++i) {
       const RigCamera& cam = rig.rig.cameras[i];
       const Eigen::Vector3d p = cam.X_WC.translation();
-      std::cout << "  " << cam.name << (i == 0 ? " (reference)" : "") << ": f " << Fixed(cam.intrinsics.fx, 1) << " / "
-                << Fixed(cam.intrinsics.fy, 1) << " px, centre (" << Fixed(cam.intrinsics.cx, 1) << ", "
-                << Fixed(cam.intrinsics.cy, 1) << ") px, at (" << Fixed(p.x(), 4) << ", " << Fixed(p.y(), 4) << ", "
-                << Fixed(p.z(), 4) << ") m, RMS " << Fixed(k.camera_rms_error_px[i], 3) << " px\n";
+      std::cout << "  " << cam.name << (i == 0 ? " (reference)" : "") << ": f " << FormatFixed(cam.intrinsics.fx, 1) << " / "
+                << FormatFixed(cam.intrinsics.fy, 1) << " px, centre (" << FormatFixed(cam.intrinsics.cx, 1) << ", "
+                << FormatFixed(cam.intrinsics.cy, 1) << ") px, at (" << FormatFixed(p.x(), 4) << ", " << FormatFixed(p.y(), 4) << ", "
+                << FormatFixed(p.z(), 4) << ") m, RMS " << FormatFixed(k.camera_rms_error_px[i], 3) << " px\n";
     }
     std::cout << "wrote " << c.calibrate_out << "\n";
     return 0;

@@ -9,13 +9,12 @@
 #include "core/demonstration.h"
 #include "core/error.h"
 #include "core/ray_casting.h"
+#include "core/units.h"
 
 namespace pbd {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-Eigen::Isometry3d RotateAbout(const Eigen::Isometry3d& X_WO, const Eigen::Vector3d& c_O, const Eigen::Matrix3d& R_O) {
+Eigen::Isometry3d TurnAboutModelPoint(const Eigen::Isometry3d& X_WO, const Eigen::Vector3d& c_O, const Eigen::Matrix3d& R_O) {
   // X_WO' = X_WO · [R_O about c_O]: turn the model about its own centre.
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = R_O;
@@ -156,8 +155,8 @@ LocalizationResult LocalizeObject(const TriangleMesh& mesh, const std::vector<Ei
   std::vector<Eigen::Isometry3d> starts{X_WO_init};
   if (params.orthogonal_starts) {
     // Kang §6.3.1 (a): three orthogonal initial poses.
-    starts.push_back(RotateAbout(X_WO_init, pb.c_O, Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix()));
-    starts.push_back(RotateAbout(X_WO_init, pb.c_O, Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix()));
+    starts.push_back(TurnAboutModelPoint(X_WO_init, pb.c_O, Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix()));
+    starts.push_back(TurnAboutModelPoint(X_WO_init, pb.c_O, Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix()));
   }
   int iterations = 0;
   LocalizationResult best;
@@ -173,7 +172,7 @@ LocalizationResult LocalizeObject(const TriangleMesh& mesh, const std::vector<Ei
   }
   if (params.check_flip) {
     // Kang Appendix A.2: second pass from the refined pose turned by 180°.
-    const Eigen::Isometry3d flipped = RotateAbout(
+    const Eigen::Isometry3d flipped = TurnAboutModelPoint(
         best.X_WO, pb.c_O, Eigen::AngleAxisd(kPi, params.flip_axis_O.normalized()).toRotationMatrix());
     LocalizationResult r = Refine(pb, flipped, &iterations);
     scores.push_back(r.score);

@@ -9,11 +9,10 @@
 #include <unsupported/Eigen/FFT>
 
 #include "core/error.h"
+#include "core/units.h"
 
 namespace pbd {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 void CheckWindow(int window) {
   if (window < 5 || window % 2 == 0) {

@@ -11,12 +11,12 @@
 
 #include "core/error.h"
 #include "core/geometry.h"
+#include "core/units.h"
 
 namespace pbd {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = 3.14159265358979323846;
 
 // Principal axes of a point set: centroid and the covariance eigenvectors (columns, ascending
 // eigenvalue), right-handed.

@@ -55,6 +55,13 @@ void WriteFileAtomic(const std::filesystem::path& path, const std::string& conte
   if (ec) throw InputError("cannot write " + path.string() + ": " + ec.message());
 }
 
+std::string AsciiLower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string LowerExtension(const std::filesystem::path& path) { return AsciiLower(path.extension().string()); }
+
 std::filesystem::path ResolveRelative(const std::filesystem::path& base_dir,
                                       const std::filesystem::path& relative) {
   if (relative.is_absolute()) return relative.lexically_normal();

@@ -19,6 +19,12 @@ void WriteFileAtomic(const std::filesystem::path& path, const std::string& conte
 /// HTML id); empty gives "_".
 std::string MakeSafeFileStem(std::string_view name);
 
+/// `s` with A–Z turned into a–z (other bytes unchanged).
+std::string AsciiLower(std::string s);
+
+/// `path`'s extension in lower case, with its dot (".obj"); empty when it has none.
+std::string LowerExtension(const std::filesystem::path& path);
+
 /// `relative` resolved against `base_dir` unless absolute; lexically normalised.
 std::filesystem::path ResolveRelative(const std::filesystem::path& base_dir,
                                       const std::filesystem::path& relative);

@@ -130,6 +130,18 @@ nlohmann::ordered_json WriteJsonNumberOrNull(double value) {
   return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
 }
 
+nlohmann::ordered_json WriteJsonInts(const std::vector<int>& values) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (int i : values) a.push_back(i);
+  return a;
+}
+
+nlohmann::ordered_json WriteJsonStrings(const std::vector<std::string>& values) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const std::string& s : values) a.push_back(s);
+  return a;
+}
+
 namespace {
 
 void AppendReadable(const nlohmann::ordered_json& v, int indent, std::string* out) {

@@ -99,6 +99,10 @@ void CheckJsonFormatVersion(const nlohmann::json& root, const std::string& sourc
 /// A finite number, or null for NaN/inf (how the segmentation and session files write E and margins).
 nlohmann::ordered_json WriteJsonNumberOrNull(double value);
 
+/// [i, j, ...] and ["a", "b", ...].
+nlohmann::ordered_json WriteJsonInts(const std::vector<int>& values);
+nlohmann::ordered_json WriteJsonStrings(const std::vector<std::string>& values);
+
 /// A pose as every written format has it: {"position": [x, y, z], "quaternion": [w, x, y, z]}
 /// (unit quaternion with w ≥ 0).
 nlohmann::ordered_json WriteJsonPose(const Eigen::Isometry3d& X);

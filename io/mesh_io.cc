@@ -33,17 +33,12 @@
 namespace pbd {
 namespace {
 
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 bool IsSupportedFormat(const std::string& ext) {
   return ext == "obj" || ext == "stl" || ext == "ply" || ext == "gltf" || ext == "glb";
 }
 
 std::string ExtensionOf(const std::filesystem::path& path) {
-  std::string ext = Lower(path.extension().string());
+  std::string ext = LowerExtension(path);
   if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
   return ext;
 }
@@ -966,7 +961,7 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& 
 
 TriangleMesh ParseMesh(std::string_view bytes, std::string_view format_hint, const std::string& source,
                        const MeshLoadOptions& options) {
-  const std::string ext = Lower(std::string(format_hint));
+  const std::string ext = AsciiLower(std::string(format_hint));
   if (!IsSupportedFormat(ext)) ThrowUnsupported(source, ext);
   CheckScale(source, options.scale);
   if (bytes.empty()) throw InputError(source + ": expected a mesh with at least one triangle, got an empty file");

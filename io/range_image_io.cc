@@ -15,15 +15,10 @@
 namespace pbd {
 namespace {
 
-constexpr const char* kFormat = "pbd-range-image";
-
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
+constexpr const char* kRangeImageFormat = "pbd-range-image";
 
 std::string DepthFormatOf(const std::string& name, const std::string& source) {
-  const std::string ext = Lower(std::filesystem::path(name).extension().string());
+  const std::string ext = LowerExtension(name);
   if (ext == ".png") return "png";
   if (ext == ".tif" || ext == ".tiff") return "tiff";
   throw InputError(source + ": field 'depth': expected a .png or .tif/.tiff file name, got '" + name + "'");
@@ -38,7 +33,7 @@ Sidecar ParseSidecar(std::string_view text, const std::string& source) {
   const nlohmann::json root = ParseJsonDocument(text, source);
   if (!root.is_object()) ThrowJsonFieldError(source, "(root)", "an object", root);
   CheckJsonKeys(root, source, "", {"format", "version", "depth", "width", "height", "intrinsics", "camera_pose", "units"});
-  CheckJsonFormatVersion(root, source, kFormat, 1);
+  CheckJsonFormatVersion(root, source, kRangeImageFormat, 1);
   Sidecar s;
   s.depth_name = ReadJsonNonEmptyString(RequireJsonField(root, source, "", "depth"), source, "depth");
   const auto ReadInt = [&](const char* key) {
@@ -140,7 +135,7 @@ RangeImage ParseRangeImage(std::string_view sidecar_json, std::string_view depth
 
 RangeImage LoadRangeImage(const std::filesystem::path& path) {
   std::filesystem::path sidecar = path;
-  if (Lower(path.extension().string()) != ".json") sidecar.replace_extension(".json");
+  if (LowerExtension(path) != ".json") sidecar.replace_extension(".json");
   const std::string source = sidecar.string();
   Sidecar s = ParseSidecar(ReadFileBytes(sidecar), source);
   const std::string format = DepthFormatOf(s.depth_name, source);
@@ -151,7 +146,7 @@ RangeImage LoadRangeImage(const std::filesystem::path& path) {
 
 std::string CalcRangeImageHash(const std::filesystem::path& path) {
   std::filesystem::path sidecar = path;
-  if (Lower(path.extension().string()) != ".json") sidecar.replace_extension(".json");
+  if (LowerExtension(path) != ".json") sidecar.replace_extension(".json");
   const std::string source = sidecar.string();
   const std::string text = ReadFileBytes(sidecar);
   const Sidecar s = ParseSidecar(text, source);
@@ -163,7 +158,7 @@ std::string CalcRangeImageHash(const std::filesystem::path& path) {
 void SaveRangeImage(const RangeImage& image, const std::filesystem::path& path, RangeDepthEncoding encoding,
                     bool strict) {
   const std::string source = path.string();
-  if (Lower(path.extension().string()) != ".json") {
+  if (LowerExtension(path) != ".json") {
     throw InputError(source + ": expected a sidecar path ending in .json");
   }
   ValidateRangeImage(image, source);
@@ -195,7 +190,7 @@ void SaveRangeImage(const RangeImage& image, const std::filesystem::path& path, 
     cv::imencode(".tiff", m, bytes);
   }
   nlohmann::ordered_json j;
-  j["format"] = kFormat;
+  j["format"] = kRangeImageFormat;
   j["version"] = 1;
   j["depth"] = depth_path.filename().string();
   j["width"] = image.width;

@@ -5,6 +5,7 @@
 #include <regex>
 
 #include "core/error.h"
+#include "io/file_util.h"
 #include "io/glove_export.h"
 #include "io/joint_map.h"
 #include "io/landmarks.h"
@@ -12,12 +13,6 @@
 
 namespace pbd {
 namespace {
-
-std::string LowerExtension(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
 
 // The value of the first "format" key in the file's first 4 KiB (cheap sniff; the reader then
 // validates the whole file).

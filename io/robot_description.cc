@@ -123,12 +123,6 @@ std::filesystem::path ResolveSharedDataDir(const RobotLoadOptions& options) {
 
 namespace {
 
-std::string LowerExtension(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
 
 int ReadLinkName(const nlohmann::json& value, const std::string& source, const std::string& field,
                  const RobotModel& model, const std::string& description) {

@@ -18,11 +18,10 @@
 #include "core/error.h"
 #include "io/robot_description.h"
 #include "io/robot_io_internal.h"
+#include "core/units.h"
 
 namespace pbd {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 using tinyxml2::XMLElement;
 using AttributeMap = std::map<std::string, std::string>;

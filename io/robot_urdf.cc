@@ -14,11 +14,10 @@
 #include "core/error.h"
 #include "io/robot_description.h"
 #include "io/robot_io_internal.h"
+#include "core/units.h"
 
 namespace pbd {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string Quote(const std::string& s) {
   std::string q = "'";

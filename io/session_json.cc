@@ -24,26 +24,12 @@ constexpr int kOverridesVersion = 1;
 // ---------------------------------------------------------------------------------------------
 // Writing
 
-ordered_json Number(double v) { return WriteJsonNumberOrNull(v); }
-
 ordered_json Vec3(const Eigen::Vector3d& v) { return WriteJsonVector3(v); }
 
 ordered_json Pose(const Eigen::Isometry3d& X) { return WriteJsonPose(X); }
 
 ordered_json OptionalPose(const std::optional<Eigen::Isometry3d>& X) {
   return X ? Pose(*X) : ordered_json(nullptr);
-}
-
-ordered_json Strings(const std::vector<std::string>& v) {
-  ordered_json a = ordered_json::array();
-  for (const std::string& s : v) a.push_back(s);
-  return a;
-}
-
-ordered_json Ints(const std::vector<int>& v) {
-  ordered_json a = ordered_json::array();
-  for (int i : v) a.push_back(i);
-  return a;
 }
 
 ordered_json AcceptanceToJson(const Acceptance& a) {
@@ -89,7 +75,7 @@ ordered_json ParamsToJson(const PipelineParams& p) {
 
 ordered_json OverridesToJson(const SessionOverrides& o) {
   ordered_json j;
-  j["breakpoints"] = o.breakpoints ? Ints(*o.breakpoints) : ordered_json(nullptr);
+  j["breakpoints"] = o.breakpoints ? WriteJsonInts(*o.breakpoints) : ordered_json(nullptr);
   ordered_json subs = ordered_json::array();
   for (const SubtaskOverride& s : o.subtasks) {
     ordered_json e;
@@ -108,7 +94,7 @@ ordered_json ConfigurationToJson(const VirtualFingerConfiguration& c) {
   j["c_eff"] = c.c_eff;
   ordered_json vfs = ordered_json::array();
   for (const VirtualFinger& vf : c.vfs) {
-    vfs.push_back({{"fingers", Ints(vf.fingers)}, {"cohesive_index", vf.cohesive_index}});
+    vfs.push_back({{"fingers", WriteJsonInts(vf.fingers)}, {"cohesive_index", vf.cohesive_index}});
   }
   j["vfs"] = vfs;
   return j;
@@ -152,7 +138,7 @@ ordered_json GraspToJson(const GraspRecognition& g) {
   cls["prismatic_fit_rms_m"] = c.prismatic_fit_rms;
   cls["disc_fit_rms_m"] = c.disc_fit_rms;
   cls["thumb_abduction_deg"] = c.thumb_abduction ? ordered_json(RadToDeg(*c.thumb_abduction)) : ordered_json(nullptr);
-  cls["warnings"] = Strings(c.warnings);
+  cls["warnings"] = WriteJsonStrings(c.warnings);
   j["classification"] = cls;
   ordered_json opps = ordered_json::array();
   for (const OppositionSpace& o : g.oppositions) {
@@ -189,14 +175,14 @@ ordered_json SubtaskToJson(const SubtaskResult& s) {
     ordered_json poses = ordered_json::array();
     for (const RangePose& p : s.range->poses) {
       poses.push_back({{"frame", p.frame}, {"pose", WriteJsonExactPose(p.X_WO)}, {"initial_pose", WriteJsonExactPose(p.X_WO_initial)},
-                       {"refined", p.refined}, {"rms_m", Number(p.rms)}, {"points", p.points},
-                       {"penetration_m", Number(p.penetration)}});
+                       {"refined", p.refined}, {"rms_m", WriteJsonNumberOrNull(p.rms)}, {"points", p.points},
+                       {"penetration_m", WriteJsonNumberOrNull(p.penetration)}});
     }
     j["range_analysis"] = {{"version", s.range->version}, {"poses", poses}};
   } else {
     j["range_analysis"] = nullptr;
   }
-  j["warnings"] = Strings(s.warnings);
+  j["warnings"] = WriteJsonStrings(s.warnings);
   j["acceptance"] = AcceptanceToJson(s.acceptance);
   return j;
 }
@@ -206,13 +192,13 @@ ordered_json ResultsToJson(const SessionResults& r) {
   j["digest"] = r.digest;
   ordered_json seg;
   seg["overridden"] = r.segmentation_overridden;
-  seg["objective"] = Number(r.objective);
-  seg["candidates"] = Ints(r.candidates);
+  seg["objective"] = WriteJsonNumberOrNull(r.objective);
+  seg["candidates"] = WriteJsonInts(r.candidates);
   ordered_json bps = ordered_json::array();
   for (const Breakpoint& b : r.breakpoints) bps.push_back(WriteBreakpointJson(b));
   seg["breakpoints"] = bps;
-  seg["runner_up"] = r.runner_up ? Ints(*r.runner_up) : ordered_json(nullptr);
-  seg["warnings"] = Strings(r.segmentation_warnings);
+  seg["runner_up"] = r.runner_up ? WriteJsonInts(*r.runner_up) : ordered_json(nullptr);
+  seg["warnings"] = WriteJsonStrings(r.segmentation_warnings);
   j["segmentation"] = seg;
   ordered_json subs = ordered_json::array();
   for (const SubtaskResult& s : r.subtasks) subs.push_back(SubtaskToJson(s));
@@ -226,7 +212,7 @@ ordered_json ResultsToJson(const SessionResults& r) {
 // ---------------------------------------------------------------------------------------------
 // Reading
 
-class Reader : public detail::JsonReader {
+class SessionReader : public detail::JsonReader {
  public:
   using JsonReader::JsonReader;
   GraspType Type(const json& obj, const std::string& path, const std::string& key) const {
@@ -549,7 +535,7 @@ std::string WriteSessionJson(const Session& session) {
 
 Session ParseSessionJson(std::string_view text, const std::string& source) {
   const json root = ParseJsonDocument(text, source);
-  Reader r(source);
+  SessionReader r(source);
   if (!root.is_object()) ThrowJsonFieldError(source, "(root)", "an object", root);
   const json& format = r.Field(root, "", "format");
   if (format != kSessionFormat) ThrowJsonFieldError(source, "format", std::string("\"") + kSessionFormat + "\"", format);
@@ -605,7 +591,7 @@ std::string WriteOverridesJson(const OverrideEdit& edit) {
   j["format"] = kOverridesFormat;
   j["version"] = kOverridesVersion;
   if (!edit.base_digest.empty()) j["base_digest"] = edit.base_digest;
-  if (edit.breakpoints) j["breakpoints"] = *edit.breakpoints ? Ints(**edit.breakpoints) : ordered_json(nullptr);
+  if (edit.breakpoints) j["breakpoints"] = *edit.breakpoints ? WriteJsonInts(**edit.breakpoints) : ordered_json(nullptr);
   ordered_json subs = ordered_json::array();
   for (const OverrideEdit::Subtask& s : edit.subtasks) {
     ordered_json e;
@@ -620,7 +606,7 @@ std::string WriteOverridesJson(const OverrideEdit& edit) {
 
 OverrideEdit ParseOverridesJson(std::string_view text, const std::string& source) {
   const json root = ParseJsonDocument(text, source);
-  Reader r(source);
+  SessionReader r(source);
   r.Keys(root, "", {"format", "version", "base_digest", "breakpoints", "subtasks"});
   CheckJsonFormatVersion(root, source, kOverridesFormat, kOverridesVersion);
   OverrideEdit edit;
@@ -659,7 +645,7 @@ OverrideEdit ParseOverridesJson(std::string_view text, const std::string& source
 
 SessionResults RoundTripSessionResults(const SessionResults& results) {
   const json j = json::parse(ResultsToJson(results).dump());
-  return Reader("(results round trip)").ReadResults(j, "results", kSessionFormatVersion);
+  return SessionReader("(results round trip)").ReadResults(j, "results", kSessionFormatVersion);
 }
 
 std::string CanonicalRobotTargetsJson(const std::vector<RobotTarget>& targets) {

@@ -12,23 +12,9 @@ namespace {
 using nlohmann::json;
 using nlohmann::ordered_json;
 
-ordered_json Number(double v) { return WriteJsonNumberOrNull(v); }
-
 ordered_json Values(const Eigen::VectorXd& v) {
   ordered_json a = ordered_json::array();
-  for (int i = 0; i < v.size(); ++i) a.push_back(Number(v[i]));
-  return a;
-}
-
-ordered_json Ints(const std::vector<int>& v) {
-  ordered_json a = ordered_json::array();
-  for (int i : v) a.push_back(i);
-  return a;
-}
-
-ordered_json Strings(const std::vector<std::string>& v) {
-  ordered_json a = ordered_json::array();
-  for (const std::string& s : v) a.push_back(s);
+  for (int i = 0; i < v.size(); ++i) a.push_back(WriteJsonNumberOrNull(v[i]));
   return a;
 }
 
@@ -43,25 +29,25 @@ ordered_json GraspToJson(const MappedGrasp& g) {
   o["hand_positions"] = Values(g.q);
   ordered_json vfs = ordered_json::array();
   for (const VirtualFingerAssignment& a : g.functional.assignments) {
-    vfs.push_back({{"human_fingers", Ints(a.human_fingers)},
+    vfs.push_back({{"human_fingers", WriteJsonInts(a.human_fingers)},
                    {"cohesive_index", a.cohesive_index},
                    {"palm", a.palm},
-                   {"robot_fingers", Ints(a.robot_fingers)}});
+                   {"robot_fingers", WriteJsonInts(a.robot_fingers)}});
   }
   o["virtual_fingers"] = vfs;
-  o["unused_fingers"] = Ints(g.functional.unused_fingers);
-  o["notes"] = Strings(g.functional.notes);
+  o["unused_fingers"] = WriteJsonInts(g.functional.unused_fingers);
+  o["notes"] = WriteJsonStrings(g.functional.notes);
   ordered_json contacts = ordered_json::array();
   for (const RobotContact& c : g.contacts) {
     contacts.push_back({{"finger", c.finger}, {"link", c.link}, {"point", WriteJsonVector3(c.p_WC)},
                         {"normal", WriteJsonVector3(c.n_W)}, {"gap", c.gap}});
   }
   o["contacts"] = contacts;
-  o["quality"] = {{"manipulability", Number(g.quality.manipulability)},
-                  {"compatibility", Number(g.quality.compatibility)},
-                  {"epsilon", Number(g.quality.epsilon)},
+  o["quality"] = {{"manipulability", WriteJsonNumberOrNull(g.quality.manipulability)},
+                  {"compatibility", WriteJsonNumberOrNull(g.quality.compatibility)},
+                  {"epsilon", WriteJsonNumberOrNull(g.quality.epsilon)},
                   {"force_closure", g.quality.force_closure}};
-  o["max_penetration"] = Number(g.max_penetration);
+  o["max_penetration"] = WriteJsonNumberOrNull(g.max_penetration);
   o["iterations"] = g.iterations;
   return o;
 }
@@ -71,15 +57,15 @@ ordered_json PlanToJson(const RobotPlan& plan) {
   o["feasible"] = plan.feasible;
   o["reason"] = plan.reason;
   o["duration_s"] = plan.duration;
-  o["arm_joints"] = Strings(plan.arm_joint_names);
-  o["hand_joints"] = Strings(plan.hand_joint_names);
+  o["arm_joints"] = WriteJsonStrings(plan.arm_joint_names);
+  o["hand_joints"] = WriteJsonStrings(plan.hand_joint_names);
   ordered_json subs = ordered_json::array();
   for (const SubtaskPlanSummary& s : plan.subtasks) {
     subs.push_back({{"subtask", s.subtask},
                     {"feasible", s.feasible},
                     {"reason", s.reason},
-                    {"min_clearance", Number(s.min_clearance)},
-                    {"max_repulsion", Number(s.max_repulsion)},
+                    {"min_clearance", WriteJsonNumberOrNull(s.min_clearance)},
+                    {"max_repulsion", WriteJsonNumberOrNull(s.max_repulsion)},
                     {"checked_states", s.checked_states}});
   }
   o["subtasks"] = subs;
@@ -88,7 +74,7 @@ ordered_json PlanToJson(const RobotPlan& plan) {
   return o;
 }
 
-class Reader : public detail::JsonReader {
+class TranslationReader : public detail::JsonReader {
  public:
   using JsonReader::JsonReader;
 
@@ -267,7 +253,7 @@ ordered_json WriteRobotTargetJson(const RobotTarget& target) {
 }
 
 RobotTarget ReadRobotTargetJson(const json& value, const std::string& source, const std::string& path) {
-  const Reader r(source);
+  const TranslationReader r(source);
   r.Keys(value, path, {"arm", "hand", "arm_base", "mount"});
   RobotTarget t;
   t.arm = ReadJsonNonEmptyString(r.Field(value, path, "arm"), source, JoinJsonPath(path, "arm"));
@@ -302,12 +288,12 @@ ordered_json WriteTaskTranslationJson(const TaskTranslation& t) {
   }
   o["subtasks"] = subs;
   o["plan"] = PlanToJson(t.plan);
-  o["warnings"] = Strings(t.warnings);
+  o["warnings"] = WriteJsonStrings(t.warnings);
   return o;
 }
 
 TaskTranslation ReadTaskTranslationJson(const json& v, const std::string& source, const std::string& path) {
-  const Reader r(source);
+  const TranslationReader r(source);
   r.Keys(v, path, {"arm_name", "hand_name", "robot_digest", "plan_digest", "arm_base", "arm_placed_automatically", "mount",
                    "mount_index", "subtasks", "plan", "warnings"});
   TaskTranslation t;

@@ -16,7 +16,9 @@ std::string FormatVector(const Eigen::Vector3d& v) {
   return "(" + FormatNumber(v.x()) + ", " + FormatNumber(v.y()) + ", " + FormatNumber(v.z()) + ")";
 }
 
-Eigen::Vector3d PresetDirection(CameraPreset preset) {  // from the target towards the eye
+}  // namespace
+
+Eigen::Vector3d CalcPresetDirection(CameraPreset preset) {
   switch (preset) {
     case CameraPreset::kFront: return Eigen::Vector3d(0, -1, 0);
     case CameraPreset::kSide: return Eigen::Vector3d(1, 0, 0);
@@ -25,8 +27,6 @@ Eigen::Vector3d PresetDirection(CameraPreset preset) {  // from the target towar
   }
   return Eigen::Vector3d(0, -1, 0);
 }
-
-}  // namespace
 
 std::string_view CameraPresetName(CameraPreset preset) {
   switch (preset) {
@@ -46,6 +46,15 @@ CameraPreset ParseCameraPreset(std::string_view name) {
 }
 
 Camera MakeFramingCamera(const Eigen::AlignedBox3d& bounds, CameraPreset preset, double aspect, double margin) {
+  return MakeFramingCameraFrom(bounds, CalcPresetDirection(preset), aspect, margin);
+}
+
+Camera MakeFramingCameraFrom(const Eigen::AlignedBox3d& bounds, const Eigen::Vector3d& direction_W, double aspect,
+                             double margin) {
+  if (!(AllFinite(direction_W) && direction_W.norm() > 0)) {
+    throw InputError("camera framing: direction: expected a finite non-zero vector, got " + FormatVector(direction_W));
+  }
+  const Eigen::Vector3d direction = direction_W.normalized();
   if (!(std::isfinite(aspect) && aspect > 0)) throw InputError("camera framing: aspect: expected > 0, got " + FormatNumber(aspect));
   if (!(std::isfinite(margin) && margin >= 1)) throw InputError("camera framing: margin: expected >= 1, got " + FormatNumber(margin));
   Eigen::AlignedBox3d box = bounds;
@@ -60,8 +69,8 @@ Camera MakeFramingCamera(const Eigen::AlignedBox3d& bounds, CameraPreset preset,
   const double half_h = std::atan(std::tan(half_v) * aspect);
   const double distance = radius / std::sin(std::min(half_v, half_h));
   camera.p_WT = centre;
-  camera.p_WE = centre + distance * PresetDirection(preset);
-  camera.up_W = preset == CameraPreset::kTop ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+  camera.p_WE = centre + distance * direction;
+  camera.up_W = std::abs(direction.z()) > std::cos(DegToRad(0.1)) ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
   camera.near = std::max(distance - 2 * radius, 0.02 * distance);
   camera.far = distance + 20 * radius;
   return camera;

@@ -36,6 +36,14 @@ CameraPreset ParseCameraPreset(std::string_view name);
 Camera MakeFramingCamera(const Eigen::AlignedBox3d& bounds, CameraPreset preset, double aspect,
                          double margin = 1.1);
 
+/// The unit direction from the target towards the eye of `preset` (iso: (1, −1.2, 0.9) normalised).
+Eigen::Vector3d CalcPresetDirection(CameraPreset preset);
+
+/// As MakeFramingCamera, looking from `direction_W` (target → eye, any length > 0) with z up — y up
+/// when the direction is within 0.1° of ±z. Throws InputError also for a zero or non-finite direction.
+Camera MakeFramingCameraFrom(const Eigen::AlignedBox3d& bounds, const Eigen::Vector3d& direction_W, double aspect,
+                             double margin = 1.1);
+
 /// Checks a camera: every field finite, eye ≠ target, up not parallel to the view direction,
 /// field of view in (0, π), 0 < near < far. Throws InputError "camera: <field>: expected <...>,
 /// got <...>".

@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "render/draw_list.h"
+#include "render/egl_display.h"
 
 namespace pbd::render {
 namespace {
@@ -36,29 +37,6 @@ std::string EglErrorName(EGLint e) {
     case EGL_CONTEXT_LOST: return "EGL_CONTEXT_LOST";
     default: return "EGL error " + std::to_string(e);
   }
-}
-
-[[noreturn]] void Fail(const std::string& what) {
-  throw RendererUnavailable("EGL: " + what + " (" + EglErrorName(eglGetError()) + ") on the surfaceless platform");
-}
-
-// The display is shared by every renderer in the process and initialised once, never terminated:
-// eglTerminate unloads Mesa's driver, whose remaining allocations LeakSanitizer then reports from
-// an unmapped module, and re-initialising costs ~80 ms per renderer.
-std::mutex g_display_mutex;
-EGLDisplay g_display = EGL_NO_DISPLAY;
-
-EGLDisplay GetDisplay() {
-  std::lock_guard<std::mutex> lock(g_display_mutex);
-  if (g_display != EGL_NO_DISPLAY) return g_display;
-  auto get_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-  if (get_display == nullptr) Fail("eglGetPlatformDisplayEXT is not available");
-  EGLDisplay display = get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-  if (display == EGL_NO_DISPLAY) Fail("eglGetPlatformDisplayEXT found no display");
-  EGLint major = 0, minor = 0;
-  if (!eglInitialize(display, &major, &minor)) Fail("eglInitialize failed");
-  g_display = display;
-  return g_display;
 }
 
 constexpr const char* kMeshVs = R"(#version 330 core
@@ -234,20 +212,20 @@ void SetVec3(GLuint program, const char* name, const Eigen::Vector3f& v) {
 class EglRenderer final : public Renderer {
  public:
   EglRenderer() : Renderer(RendererKind::kEgl) {
-    display_ = GetDisplay();
+    display_ = GetSurfacelessDisplay();
     try {
-      if (!eglBindAPI(EGL_OPENGL_API)) Fail("eglBindAPI(EGL_OPENGL_API) failed");
+      if (!eglBindAPI(EGL_OPENGL_API)) ThrowEglError("eglBindAPI(EGL_OPENGL_API) failed");
       EGLConfig config = nullptr;
       const char* extensions = eglQueryString(display_, EGL_EXTENSIONS);
       if (extensions == nullptr || std::strstr(extensions, "EGL_KHR_no_config_context") == nullptr) {
         const EGLint attribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_NONE};
         EGLint count = 0;
-        if (!eglChooseConfig(display_, attribs, &config, 1, &count) || count < 1) Fail("eglChooseConfig found no OpenGL config");
+        if (!eglChooseConfig(display_, attribs, &config, 1, &count) || count < 1) ThrowEglError("eglChooseConfig found no OpenGL config");
       }
       const EGLint ctx_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
                                     EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
       context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, ctx_attribs);
-      if (context_ == EGL_NO_CONTEXT) Fail("eglCreateContext failed for an OpenGL 3.3 core context");
+      if (context_ == EGL_NO_CONTEXT) ThrowEglError("eglCreateContext failed for an OpenGL 3.3 core context");
       MakeCurrent();
       mesh_program_ = LinkProgram(kMeshVs, MeshFs());
       background_program_ = LinkProgram(kBackgroundVs, kBackgroundFs);
@@ -411,7 +389,7 @@ class EglRenderer final : public Renderer {
 
  private:
   void MakeCurrent() {
-    if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) Fail("eglMakeCurrent failed");
+    if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) ThrowEglError("eglMakeCurrent failed");
   }
   void ReleaseCurrent() { eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT); }
 
@@ -480,5 +458,24 @@ class EglRenderer final : public Renderer {
 }  // namespace
 
 std::unique_ptr<Renderer> MakeEglRenderer() { return std::make_unique<EglRenderer>(); }
+
+EGLDisplay GetSurfacelessDisplay() {
+  static std::mutex mutex;
+  static EGLDisplay display = EGL_NO_DISPLAY;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (display != EGL_NO_DISPLAY) return display;
+  auto get_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  if (get_display == nullptr) ThrowEglError("eglGetPlatformDisplayEXT is not available");
+  EGLDisplay d = get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+  if (d == EGL_NO_DISPLAY) ThrowEglError("eglGetPlatformDisplayEXT found no display");
+  EGLint major = 0, minor = 0;
+  if (!eglInitialize(d, &major, &minor)) ThrowEglError("eglInitialize failed");
+  display = d;
+  return display;
+}
+
+void ThrowEglError(const std::string& what) {
+  throw RendererUnavailable("EGL: " + what + " (" + EglErrorName(eglGetError()) + ") on the surfaceless platform");
+}
 
 }  // namespace pbd::render

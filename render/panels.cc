@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "render/egl_display.h"
 #include "render/panel_draw.h"
 #include "render/panels.h"
 
@@ -78,7 +79,7 @@ PixelSize CheckOptions(const PanelOptions& o) {
   return {static_cast<int>(w), static_cast<int>(h), static_cast<float>(o.scale)};
 }
 
-void CheckColor(const Rgba& c, const std::string& where) {
+void CheckPanelColor(const Rgba& c, const std::string& where) {
   for (float v : c) {
     if (!std::isfinite(v)) Bad(where + ": color: expected finite components");
   }
@@ -103,7 +104,7 @@ void CheckProfiles(const ProfilePanelData& d, const std::string& where) {
     for (std::size_t i = 0; i < n; ++i) {
       if (std::isinf(s.values[i])) Bad(name + ": value " + std::to_string(i) + ": expected a finite number or NaN, got " + FormatNumber(s.values[i]));
     }
-    CheckColor(s.color, name);
+    CheckPanelColor(s.color, name);
   }
   const int last = static_cast<int>(n) - 1;
   for (std::size_t k = 0; k < d.bands.size(); ++k) {
@@ -121,7 +122,7 @@ void CheckProfiles(const ProfilePanelData& d, const std::string& where) {
 
 void CheckTable(const TablePanelData& d, const std::string& where) {
   if (d.columns.empty()) Bad(where + ": columns: expected at least one column");
-  for (std::size_t j = 0; j < d.columns.size(); ++j) CheckColor(d.columns[j].accent, where + ": columns[" + std::to_string(j) + "]");
+  for (std::size_t j = 0; j < d.columns.size(); ++j) CheckPanelColor(d.columns[j].accent, where + ": columns[" + std::to_string(j) + "]");
   for (std::size_t i = 0; i < d.rows.size(); ++i) {
     if (d.rows[i].size() != d.columns.size())
       Bad(where + ": rows[" + std::to_string(i) + "]: expected " + std::to_string(d.columns.size()) + " cells, got " +
@@ -198,44 +199,6 @@ void CheckSpectrogram(const SpectrogramPanelData& d) {
 
 void CheckText(const TextPanelData&) {}
 
-// ---- EGL -------------------------------------------------------------------------------------
-std::string EglErrorName(EGLint e) {
-  switch (e) {
-    case EGL_SUCCESS: return "EGL_SUCCESS";
-    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
-    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
-    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
-    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
-    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
-    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
-    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
-    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
-    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
-    default: return "EGL error " + std::to_string(e);
-  }
-}
-[[noreturn]] void Fail(const std::string& what) {
-  throw RendererUnavailable("EGL: " + what + " (" + EglErrorName(eglGetError()) + ") on the surfaceless platform");
-}
-
-// The same surfaceless display the 3-D renderer uses (eglGetPlatformDisplayEXT returns one handle per
-// platform and native display; initialising it again is a no-op). Never terminated (docs/rendering.md
-// "Sanitizers").
-EGLDisplay GetDisplay() {
-  static std::mutex mutex;
-  static EGLDisplay display = EGL_NO_DISPLAY;
-  std::lock_guard<std::mutex> lock(mutex);
-  if (display != EGL_NO_DISPLAY) return display;
-  auto get_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-  if (get_display == nullptr) Fail("eglGetPlatformDisplayEXT is not available");
-  EGLDisplay d = get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-  if (d == EGL_NO_DISPLAY) Fail("eglGetPlatformDisplayEXT found no display");
-  EGLint major = 0, minor = 0;
-  if (!eglInitialize(d, &major, &minor)) Fail("eglInitialize failed");
-  display = d;
-  return display;
-}
-
 // ImGui keeps one current context per process: every panel call holds this lock.
 std::mutex g_panel_mutex;
 
@@ -261,7 +224,7 @@ struct PanelRenderer::Impl {
   int fb_w = -1, fb_h = -1;
 
   void MakeCurrent() {
-    if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) Fail("eglMakeCurrent failed");
+    if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) ThrowEglError("eglMakeCurrent failed");
   }
   void ReleaseCurrent() { eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT); }
 
@@ -410,20 +373,20 @@ std::unique_ptr<PanelRenderer> PanelRenderer::Make(const PanelRendererOptions& o
   impl->sans_bold = ReadFont(options.font_dir / "DejaVuSans-Bold.ttf");
   impl->mono = ReadFont(options.font_dir / "DejaVuSansMono.ttf");
   std::lock_guard<std::mutex> lock(g_panel_mutex);
-  impl->display = GetDisplay();
+  impl->display = GetSurfacelessDisplay();
   try {
-    if (!eglBindAPI(EGL_OPENGL_API)) Fail("eglBindAPI(EGL_OPENGL_API) failed");
+    if (!eglBindAPI(EGL_OPENGL_API)) ThrowEglError("eglBindAPI(EGL_OPENGL_API) failed");
     EGLConfig config = nullptr;
     const char* extensions = eglQueryString(impl->display, EGL_EXTENSIONS);
     if (extensions == nullptr || std::strstr(extensions, "EGL_KHR_no_config_context") == nullptr) {
       const EGLint attribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_NONE};
       EGLint count = 0;
-      if (!eglChooseConfig(impl->display, attribs, &config, 1, &count) || count < 1) Fail("eglChooseConfig found no OpenGL config");
+      if (!eglChooseConfig(impl->display, attribs, &config, 1, &count) || count < 1) ThrowEglError("eglChooseConfig found no OpenGL config");
     }
     const EGLint ctx_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
                                   EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
     impl->context = eglCreateContext(impl->display, config, EGL_NO_CONTEXT, ctx_attribs);
-    if (impl->context == EGL_NO_CONTEXT) Fail("eglCreateContext failed for an OpenGL 3.3 core context");
+    if (impl->context == EGL_NO_CONTEXT) ThrowEglError("eglCreateContext failed for an OpenGL 3.3 core context");
     impl->MakeCurrent();
     ImGuiContext* previous = ImGui::GetCurrentContext();
     impl->imgui = ImGui::CreateContext();
@@ -542,8 +505,8 @@ Image PanelRenderer::AnnotateView(const Image& view, const ViewAnnotationData& d
     Bad("view annotations: scale: expected 0.5..4, got " + FormatNumber(scale));
   for (std::size_t i = 0; i < data.legend.entries.size(); ++i) {
     const std::string where = "view annotations: legend entry '" + data.legend.entries[i].text + "'";
-    CheckColor(data.legend.entries[i].color, where);
-    CheckColor(data.legend.entries[i].color_end, where);
+    CheckPanelColor(data.legend.entries[i].color, where);
+    CheckPanelColor(data.legend.entries[i].color_end, where);
   }
   std::vector<panel_internal::PlacedLabel> placed;
   if (!data.labels.empty()) ValidateCamera(data.camera);
@@ -551,7 +514,7 @@ Image PanelRenderer::AnnotateView(const Image& view, const ViewAnnotationData& d
     const SceneLabel& l = data.labels[i];
     const std::string where = "view annotations: label '" + l.text + "' (labels[" + std::to_string(i) + "])";
     if (!l.p_W.allFinite()) Bad(where + ": expected a finite point");
-    CheckColor(l.color, where);
+    CheckPanelColor(l.color, where);
     Eigen::Vector2d px;
     if (!ProjectToPixel(data.camera, view.width, view.height, l.p_W, &px)) continue;
     if (px.x() < 0 || px.y() < 0 || px.x() > view.width || px.y() > view.height) continue;

@@ -1,7 +1,10 @@
 #include "sessions/contact_web_scene.h"
 
 #include <algorithm>
+#include <cmath>
+#include <set>
 
+#include "core/units.h"
 #include "sessions/view_legends.h"
 
 namespace pbd {
@@ -21,6 +24,36 @@ int FindVirtualFinger(const VirtualFingerConfiguration& best, int finger) {
     if (std::find(f.begin(), f.end(), finger) != f.end()) return static_cast<int>(k);
   }
   return -1;
+}
+
+render::Camera MakeContactWebCamera(const render::Scene& scene, const GraspRecognition& grasp, double aspect,
+                                    double margin) {
+  const Eigen::AlignedBox3d bounds = render::CalcSceneBounds(scene);
+  const Eigen::Vector3d iso = render::CalcPresetDirection(render::CameraPreset::kIso);
+  const double min_cos = std::cos(DegToRad(85.0));
+  render::Camera best;
+  int best_vfs = -1, best_seen = -1;
+  // Turns 0, +30°, −30°, +60°, ... 180°: the first of equals is the smallest turn.
+  for (int i = 0; i < 12; ++i) {
+    const int k = (i + 1) / 2 * (i % 2 == 1 ? 1 : -1);
+    const Eigen::Vector3d direction = Eigen::AngleAxisd(DegToRad(30.0 * k), Eigen::Vector3d::UnitZ()) * iso;
+    const render::Camera camera = render::MakeFramingCameraFrom(bounds, direction, aspect, margin);
+    std::set<int> vfs;
+    int seen = 0;
+    for (const ContactPoint& c : grasp.contacts) {
+      const Eigen::Vector3d to_eye = camera.p_WE - c.p_WQ;
+      if (!(to_eye.norm() > 0) || c.n_W.dot(to_eye.normalized()) < min_cos * c.n_W.norm()) continue;
+      ++seen;
+      vfs.insert(FindVirtualFinger(grasp.best, c.finger));
+    }
+    const int n_vfs = static_cast<int>(vfs.size());
+    if (n_vfs > best_vfs || (n_vfs == best_vfs && seen > best_seen)) {
+      best = camera;
+      best_vfs = n_vfs;
+      best_seen = seen;
+    }
+  }
+  return best;
 }
 
 void AddContactWeb(const GraspRecognition& grasp, const ContactWebSceneOptions& options, render::Scene* scene) {

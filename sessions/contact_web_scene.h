@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/session.h"
+#include "render/camera.h"
 #include "render/scene.h"
 
 namespace pbd {
@@ -28,5 +29,14 @@ void AddContactWeb(const GraspRecognition& grasp, const ContactWebSceneOptions& 
 
 /// Index of the virtual finger of `best` that holds `finger`, or -1.
 int FindVirtualFinger(const VirtualFingerConfiguration& best, int finger);
+
+/// The camera for a contact-web view of `grasp` (docs/rendering.md "Contact-web view"): framing
+/// `scene` as MakeFramingCamera does, from the iso direction turned about the vertical in 30°
+/// steps — the turn that sees a contact of the most virtual fingers, then the most contacts, then
+/// the smallest turn (counter-clockwise first). A contact is seen when its outward object normal
+/// is within 85° of the direction to the eye (the object hides those beyond; others that it
+/// hides on a non-convex object still count).
+render::Camera MakeContactWebCamera(const render::Scene& scene, const GraspRecognition& grasp, double aspect,
+                                    double margin);
 
 }  // namespace pbd

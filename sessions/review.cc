@@ -515,7 +515,7 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
                               std::to_string(s.grasp_frame) + ").", 480});
     if (s.grasp) {
       const render::Scene web = MakeContactWebScene(demo, s, objects);
-      save(drawer.DrawAnnotated(web, FrameOn(web, render::CameraPreset::kIso, aspect, 1.02), 640, 480,
+      save(drawer.DrawAnnotated(web, MakeContactWebCamera(web, *s.grasp, aspect, 1.02), 640, 480,
                                 MakeContactWebLegend(*s.grasp, s.object.id)),
            tag + "_contact_web.png");
       sec.images.push_back({tag + "_contact_web.png", "contact web",

@@ -1,5 +1,7 @@
 #include "tests/test_support.h"
 
+#include <sys/wait.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -63,6 +65,35 @@ Eigen::Isometry3d RotateAboutPoint(const Eigen::Isometry3d& X_WH, const Eigen::M
   X.linear() = R * X_WH.linear();
   X.translation() = p_W + R * (X_WH.translation() - p_W);
   return X;
+}
+
+Eigen::Isometry3d PoseAboutZ(double angle_z, double x, double y, double z) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(angle_z, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X.translation() = Eigen::Vector3d(x, y, z);
+  return X;
+}
+
+Eigen::Isometry3d TranslationTo(double x, double y, double z) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(x, y, z);
+  return X;
+}
+
+std::vector<int> BreakpointFrames(const Segmentation& s) {
+  std::vector<int> f;
+  for (const Breakpoint& b : s.breakpoints) f.push_back(b.frame);
+  return f;
+}
+
+CommandRun RunShellCommand(const std::string& command, const std::filesystem::path& out, const std::filesystem::path& err) {
+  const std::string line = command + " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const int status = std::system(line.c_str());
+  CommandRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = ReadFile(out);
+  r.err = ReadFile(err);
+  return r;
 }
 
 }  // namespace pbd::testing

@@ -8,6 +8,8 @@
 
 #include <Eigen/Geometry>
 
+#include "core/segmentation.h"
+
 namespace pbd::testing {
 
 /// The repository root (compiled in).
@@ -31,6 +33,26 @@ std::vector<Eigen::Matrix3d> InjectedOrientationErrors();
 Eigen::Vector3d BackOfHandSensor(const Eigen::Isometry3d& X_WH);
 /// X_WH rotated by R about the point p_W, which stays where it is.
 Eigen::Isometry3d RotateAboutPoint(const Eigen::Isometry3d& X_WH, const Eigen::Matrix3d& R, const Eigen::Vector3d& p_W);
+
+/// A pose turned `angle_z` (rad) about z, at (x, y, z).
+Eigen::Isometry3d PoseAboutZ(double angle_z, double x, double y, double z);
+
+/// A pure translation to (x, y, z).
+Eigen::Isometry3d TranslationTo(double x, double y, double z);
+
+/// The frames of a segmentation's breakpoints, in order.
+std::vector<int> BreakpointFrames(const Segmentation& s);
+
+/// What a command run through the shell gave: its exit code (-1 when it did not exit normally),
+/// what it wrote to stdout and to stderr.
+struct CommandRun {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+/// Runs the shell command line `command` with stdout to `out` and stderr to `err` (files, replaced).
+CommandRun RunShellCommand(const std::string& command, const std::filesystem::path& out, const std::filesystem::path& err);
 
 }  // namespace pbd::testing
 

@@ -1,7 +1,5 @@
 // End-to-end tests of the `pbd` command: exit codes and one-line error messages (docs/cli.md).
 
-#include <sys/wait.h>
-
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -17,22 +15,11 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-struct Result {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
+using Result = testing::CommandRun;
 
 Result RunPbd(const std::string& args, const std::string& test_name) {
   const auto dir = testing::MakeTempDir("cli_" + test_name);
-  const std::string cmd = std::string("'") + PBD_EXE + "' " + args + " > '" + (dir / "out").string() +
-                          "' 2> '" + (dir / "err").string() + "'";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = testing::ReadFile(dir / "out");
-  r.err = testing::ReadFile(dir / "err");
-  return r;
+  return testing::RunShellCommand(std::string("'") + PBD_EXE + "' " + args, dir / "out", dir / "err");
 }
 
 int CountLines(const std::string& s) {

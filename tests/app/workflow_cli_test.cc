@@ -1,8 +1,6 @@
 // End-to-end tests of the session commands of `pbd` (docs/cli.md "Sessions"): analyze, override
 // with command-line edits, diff, snapshot, batch with shards and resumption.
 
-#include <sys/wait.h>
-
 #include <cstdlib>
 #include <string>
 
@@ -16,21 +14,11 @@ namespace {
 
 using ::testing::HasSubstr;
 
-struct Result {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
+using Result = testing::CommandRun;
 
 // Runs pbd in `dir` (the scratch folder of the test).
 Result Pbd(const std::filesystem::path& dir, const std::string& args) {
-  const std::string cmd = "cd '" + dir.string() + "' && '" + PBD_EXE + "' " + args + " > out.txt 2> err.txt";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = testing::ReadFile(dir / "out.txt");
-  r.err = testing::ReadFile(dir / "err.txt");
-  return r;
+  return testing::RunShellCommand("cd '" + dir.string() + "' && '" + PBD_EXE + "' " + args, dir / "out.txt", dir / "err.txt");
 }
 
 TEST(WorkflowCliTest, OverrideFlagsDiffAndSnapshot) {

@@ -156,7 +156,7 @@ TEST(GraspQualityTest, EpsilonOfCrossPolytopeAndHypercube) {
 }
 
 TEST(GraspQualityTest, DegenerateWrenchSetsGiveZeroWithoutQhullOutput) {
-  testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStderr();
   std::vector<Wrench> flat;  // ±e_1..±e_5: a 5-D set
   for (int i = 0; i < 5; ++i) {
     flat.push_back(Wrench::Unit(i));
@@ -179,7 +179,7 @@ TEST(GraspQualityTest, DegenerateWrenchSetsGiveZeroWithoutQhullOutput) {
   }
   const WrenchSpaceQuality t = CalcFerrariCannyEpsilon(thin);
   EXPECT_LT(t.epsilon, 1e-7);
-  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
 }
 
 // Support function h(d) = max_i w_i·d: the hull contains the ball of radius ε iff h(d) ≥ ε for

@@ -8,16 +8,10 @@
 #include "core/primitive_shapes.h"
 #include "core/range_simulation.h"
 #include "core/units.h"
+#include "tests/test_support.h"
 
 namespace pbd {
 namespace {
-
-Eigen::Isometry3d Pose(double angle_z, double x, double y, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(angle_z, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  X.translation() = Eigen::Vector3d(x, y, z);
-  return X;
-}
 
 RangeCamera WorkspaceCamera(int w, int h) {
   RangeCamera cam;
@@ -37,13 +31,13 @@ TEST(LocalizationTest, RecoversBoxPoseFromNoisyRangeImage) {
   const TriangleMesh box = MakeBox(0.08, 0.05, 0.04);
   const TriangleMesh cyl = MakeCylinder(0.033, 0.075);
   RayCastScene scene;
-  scene.AddObject(MakeBox(1.5, 1.5, 0.02), Pose(0, 0.4, 0, -0.02), "table");
-  const Eigen::Isometry3d X_WB = Pose(DegToRad(25), 0.42, -0.05, 0);
+  scene.AddObject(MakeBox(1.5, 1.5, 0.02), testing::PoseAboutZ(0, 0.4, 0, -0.02), "table");
+  const Eigen::Isometry3d X_WB = testing::PoseAboutZ(DegToRad(25), 0.42, -0.05, 0);
   scene.AddObject(box, X_WB, "box");
-  scene.AddObject(cyl, Pose(0, 0.5, 0.12, 0), "cylinder");  // a distractor
+  scene.AddObject(cyl, testing::PoseAboutZ(0, 0.5, 0.12, 0), "cylinder");  // a distractor
   const RangeImage img = SimulateRangeImage(scene, WorkspaceCamera(320, 240), MakeLightStripeModel(3));
   // Initial guess 2 cm and 15° off.
-  const Eigen::Isometry3d init = Pose(DegToRad(10), 0.435, -0.035, 0);
+  const Eigen::Isometry3d init = testing::PoseAboutZ(DegToRad(10), 0.435, -0.035, 0);
   const LocalizationResult r = LocalizeObjectInRangeImage(box, img, init);
   EXPECT_LT((r.X_WO.translation() - X_WB.translation()).norm(), 0.002);
   EXPECT_LT(AngleDeg(r.X_WO.linear(), X_WB.linear()), 1.0);
@@ -57,8 +51,8 @@ TEST(LocalizationTest, FlipPassResolvesUpsideDownStart) {
   // Kang Appendix A.2: a peg started upside down (anti-parallel axis) is recovered by the 180° pass.
   const TriangleMesh peg = MakePeg();
   RayCastScene scene;
-  scene.AddObject(MakeBox(1.5, 1.5, 0.02), Pose(0, 0.4, 0, -0.02), "table");
-  const Eigen::Isometry3d X_WP = Pose(0, 0.45, 0.0, 0);
+  scene.AddObject(MakeBox(1.5, 1.5, 0.02), testing::PoseAboutZ(0, 0.4, 0, -0.02), "table");
+  const Eigen::Isometry3d X_WP = testing::PoseAboutZ(0, 0.45, 0.0, 0);
   scene.AddObject(peg, X_WP, "peg");
   const RangeImage img = SimulateRangeImage(scene, WorkspaceCamera(320, 240), MakeIdealRangeModel());
   Eigen::Isometry3d init = X_WP;
@@ -81,11 +75,11 @@ TEST(LocalizationTest, InitialPositionFromElevationChange) {
   // couple of cm of the object (its visible top), good enough to start the refinement.
   const TriangleMesh cyl = MakeCylinder(0.033, 0.075);
   RayCastScene scene;
-  scene.AddObject(MakeBox(1.5, 1.5, 0.02), Pose(0, 0.4, 0, -0.02), "table");
-  const int obj = scene.AddObject(cyl, Pose(0, 0.40, -0.08, 0), "cylinder");
+  scene.AddObject(MakeBox(1.5, 1.5, 0.02), testing::PoseAboutZ(0, 0.4, 0, -0.02), "table");
+  const int obj = scene.AddObject(cyl, testing::PoseAboutZ(0, 0.40, -0.08, 0), "cylinder");
   const RangeCamera cam = WorkspaceCamera(320, 240);
   const RangeImage before = SimulateRangeImage(scene, cam, MakeLightStripeModel(1));
-  scene.SetPose(obj, Pose(0, 0.40, 0.12, 0));
+  scene.SetPose(obj, testing::PoseAboutZ(0, 0.40, 0.12, 0));
   const RangeImage after = SimulateRangeImage(scene, cam, MakeLightStripeModel(2));
   const Eigen::Vector2d lo(0.2, -0.3), hi(0.7, 0.3);
   const ElevationChange c =
@@ -107,27 +101,27 @@ TEST(LocalizationTest, BadInputThrows) {
   img.height = 3;
   img.depth.assign(11, 1.0f);
   try {
-    LocalizeObjectInRangeImage(box, img, Pose(0, 0, 0, 0));
+    LocalizeObjectInRangeImage(box, img, testing::PoseAboutZ(0, 0, 0, 0));
     FAIL();
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "localization: range image: depth: expected 12 pixels (4x3), got 11");
   }
   img.depth.assign(12, std::nanf(""));
   try {
-    LocalizeObjectInRangeImage(box, img, Pose(0, 0, 0, 0));
+    LocalizeObjectInRangeImage(box, img, testing::PoseAboutZ(0, 0, 0, 0));
     FAIL();
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "localization: range image: all pixels invalid (or masked)");
   }
   try {
-    LocalizeObject(box, {Eigen::Vector3d(5, 5, 5)}, Pose(0, 0, 0, 0));
+    LocalizeObject(box, {Eigen::Vector3d(5, 5, 5)}, testing::PoseAboutZ(0, 0, 0, 0));
     FAIL();
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "localization: 0 range points near the initial position; expected at least 10");
   }
   LocalizationParams p;
   p.max_steps.pop_back();
-  EXPECT_THROW(LocalizeObject(box, {}, Pose(0, 0, 0, 0), p), InputError);
+  EXPECT_THROW(LocalizeObject(box, {}, testing::PoseAboutZ(0, 0, 0, 0), p), InputError);
 }
 
 }  // namespace

@@ -7,23 +7,17 @@
 #include "core/error.h"
 #include "core/task_synthesizer.h"
 #include "core/units.h"
+#include "tests/test_support.h"
 
 namespace pbd {
 namespace {
 
-Eigen::Isometry3d Pose(double angle_z, double x, double y, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(angle_z, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  X.translation() = Eigen::Vector3d(x, y, z);
-  return X;
-}
-
 TEST(ObjectMotionTest, PalmReferenceFollowsTheHandExactly) {
   // Hand rotates 90° about z and moves 10 cm along x over three frames; the object starts 5 cm in
   // front of the hand (+x of H) and must keep that offset in the hand's frame.
-  std::vector<Eigen::Isometry3d> X_WH{Pose(0, 0, 0, 0.1), Pose(kPi / 8, 0.02, 0, 0.1), Pose(kPi / 4, 0.05, 0, 0.1),
-                                      Pose(kPi / 2, 0.1, 0, 0.1)};
-  const Eigen::Isometry3d X_WO0 = Pose(0, 0.05, 0, 0.1);
+  std::vector<Eigen::Isometry3d> X_WH{testing::PoseAboutZ(0, 0, 0, 0.1), testing::PoseAboutZ(kPi / 8, 0.02, 0, 0.1), testing::PoseAboutZ(kPi / 4, 0.05, 0, 0.1),
+                                      testing::PoseAboutZ(kPi / 2, 0.1, 0, 0.1)};
+  const Eigen::Isometry3d X_WO0 = testing::PoseAboutZ(0, 0.05, 0, 0.1);
   const ManipulationMotion m = CalcManipulationMotion(X_WH, MotionProfiles{}, 1, 0, 3, "obj", X_WO0, HandReference::kPalm);
   ASSERT_EQ(m.X_WO.size(), 4u);
   // Frame 3: hand at (0.1, 0, 0.1) facing +y, so the object is at (0.1, 0.05, 0.1).
@@ -37,12 +31,12 @@ TEST(ObjectMotionTest, PalmReferenceFollowsTheHandExactly) {
 }
 
 TEST(ObjectMotionTest, TotalIsDistalTimesProximalAndPhaseErrors) {
-  std::vector<Eigen::Isometry3d> X_WH{Pose(0, 0, 0, 0), Pose(0.1, 0.01, 0, 0), Pose(0.2, 0.03, 0.01, 0)};
+  std::vector<Eigen::Isometry3d> X_WH{testing::PoseAboutZ(0, 0, 0, 0), testing::PoseAboutZ(0.1, 0.01, 0, 0), testing::PoseAboutZ(0.2, 0.03, 0.01, 0)};
   MotionProfiles p;
-  p.X_WA = {Pose(0, 0.1, 0, 0), Pose(0.3, 0.12, 0, 0.01), Pose(0.5, 0.1, 0.02, 0)};
+  p.X_WA = {testing::PoseAboutZ(0, 0.1, 0, 0), testing::PoseAboutZ(0.3, 0.12, 0, 0.01), testing::PoseAboutZ(0.5, 0.1, 0.02, 0)};
   const ManipulationMotion m =
-      CalcManipulationMotion(X_WH, p, 2, 0, 2, "obj", Pose(0, 1, 0, 0), HandReference::kFingertipPolygon);
-  const ManipulationMotion palm = CalcManipulationMotion(X_WH, p, 2, 0, 2, "obj", Pose(0, 1, 0, 0));
+      CalcManipulationMotion(X_WH, p, 2, 0, 2, "obj", testing::PoseAboutZ(0, 1, 0, 0), HandReference::kFingertipPolygon);
+  const ManipulationMotion palm = CalcManipulationMotion(X_WH, p, 2, 0, 2, "obj", testing::PoseAboutZ(0, 1, 0, 0));
   for (size_t j = 0; j < 3; ++j) {
     EXPECT_TRUE((m.distal[j] * m.proximal[j]).isApprox(m.total[j], 1e-12));
     EXPECT_TRUE(m.total[j].isApprox(p.X_WA[j] * p.X_WA[0].inverse(), 1e-12));
@@ -52,12 +46,12 @@ TEST(ObjectMotionTest, TotalIsDistalTimesProximalAndPhaseErrors) {
   ASSERT_EQ(m.warnings.size(), 1u);
   EXPECT_EQ(m.warnings[0], "subtask 2: manipulation phase of 1 frame(s); the object motion rests on the grasp and ungrasp frames only");
   try {
-    CalcManipulationMotion(X_WH, p, 2, 1, 1, "obj", Pose(0, 0, 0, 0));
+    CalcManipulationMotion(X_WH, p, 2, 1, 1, "obj", testing::PoseAboutZ(0, 0, 0, 0));
     FAIL();
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "subtask 2: grasp 1, ungrasp 1: expected grasp < ungrasp");
   }
-  EXPECT_THROW(CalcManipulationMotion(X_WH, p, 1, 0, 5, "obj", Pose(0, 0, 0, 0)), InputError);
+  EXPECT_THROW(CalcManipulationMotion(X_WH, p, 1, 0, 5, "obj", testing::PoseAboutZ(0, 0, 0, 0)), InputError);
 }
 
 TEST(ObjectMotionTest, RecoversSynthesizedPickAndPlaceFinalPose) {

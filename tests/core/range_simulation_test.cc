@@ -6,15 +6,10 @@
 
 #include "core/error.h"
 #include "core/primitive_shapes.h"
+#include "tests/test_support.h"
 
 namespace pbd {
 namespace {
-
-Eigen::Isometry3d At(double x, double y, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(x, y, z);
-  return X;
-}
 
 // A table top (z ≤ 0) and a box on it, seen from 1 m straight above... nearly (look-at needs a
 // non-vertical view, so the camera is 1 mm off to the side).
@@ -29,8 +24,8 @@ RangeCamera TopCamera(int w = 160, int h = 120) {
 
 TEST(RangeSimulationTest, IdealDepthMatchesGeometryAndBackProjects) {
   RayCastScene scene;
-  scene.AddObject(MakeBox(1.0, 1.0, 0.02), At(0, 0, -0.02), "table");
-  scene.AddObject(MakeBox(0.1, 0.1, 0.1), At(0, 0, 0), "box");
+  scene.AddObject(MakeBox(1.0, 1.0, 0.02), testing::TranslationTo(0, 0, -0.02), "table");
+  scene.AddObject(MakeBox(0.1, 0.1, 0.1), testing::TranslationTo(0, 0, 0), "box");
   std::vector<int> labels;
   const RangeImage img = SimulateRangeImage(scene, TopCamera(), MakeIdealRangeModel(), &labels);
   ASSERT_EQ(img.size(), 160 * 120);
@@ -54,7 +49,7 @@ TEST(RangeSimulationTest, IdealDepthMatchesGeometryAndBackProjects) {
 
 TEST(RangeSimulationTest, NoiseHasTheStatedSigmaAndIsSeeded) {
   RayCastScene scene;
-  scene.AddObject(MakeBox(2.0, 2.0, 0.02), At(0, 0, -0.02), "table");
+  scene.AddObject(MakeBox(2.0, 2.0, 0.02), testing::TranslationTo(0, 0, -0.02), "table");
   RangeSensorModel m = MakeIdealRangeModel();
   m.noise_constant = 0.001;
   m.noise_quadratic = 0.001;  // σ = 1 mm + 1 mm/m² × (1 m)² = 2 mm
@@ -80,8 +75,8 @@ TEST(RangeSimulationTest, NoiseHasTheStatedSigmaAndIsSeeded) {
 
 TEST(RangeSimulationTest, DropoutAndShadows) {
   RayCastScene scene;
-  scene.AddObject(MakeBox(2.0, 2.0, 0.02), At(0, 0, -0.02), "table");
-  scene.AddObject(MakeBox(0.1, 0.1, 0.3), At(0, 0, 0), "tower");
+  scene.AddObject(MakeBox(2.0, 2.0, 0.02), testing::TranslationTo(0, 0, -0.02), "table");
+  scene.AddObject(MakeBox(0.1, 0.1, 0.3), testing::TranslationTo(0, 0, 0), "tower");
   RangeSensorModel m = MakeIdealRangeModel();
   m.dropout_probability = 0.25;
   const RangeImage drop = SimulateRangeImage(scene, TopCamera(), m);

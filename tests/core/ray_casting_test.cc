@@ -4,19 +4,14 @@
 
 #include "core/error.h"
 #include "core/primitive_shapes.h"
+#include "tests/test_support.h"
 
 namespace pbd {
 namespace {
 
-Eigen::Isometry3d At(double x, double y, double z) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(x, y, z);
-  return X;
-}
-
 TEST(RayCastingTest, HitsTopOfBoxAtHandComputedDistance) {
   RayCastScene scene;
-  const int box = scene.AddObject(MakeBox(0.1, 0.1, 0.05), At(0.2, 0, 0), "box");
+  const int box = scene.AddObject(MakeBox(0.1, 0.1, 0.05), testing::TranslationTo(0.2, 0, 0), "box");
   const RayHit hit = scene.CastRay(Eigen::Vector3d(0.2, 0, 1.0), Eigen::Vector3d(0, 0, -2));
   ASSERT_TRUE(hit.hit());
   EXPECT_EQ(hit.object, box);
@@ -28,12 +23,12 @@ TEST(RayCastingTest, HitsTopOfBoxAtHandComputedDistance) {
 
 TEST(RayCastingTest, NearerObjectOccludesAndPosesMove) {
   RayCastScene scene;
-  scene.AddObject(MakeBox(0.1, 0.1, 0.05), At(0, 0, 0), "low");
-  const int high = scene.AddObject(MakeBox(0.02, 0.02, 0.02), At(0, 0, 0.2), "high");
+  scene.AddObject(MakeBox(0.1, 0.1, 0.05), testing::TranslationTo(0, 0, 0), "low");
+  const int high = scene.AddObject(MakeBox(0.02, 0.02, 0.02), testing::TranslationTo(0, 0, 0.2), "high");
   RayHit hit = scene.CastRay(Eigen::Vector3d(0, 0, 1.0), Eigen::Vector3d(0, 0, -1));
   EXPECT_EQ(hit.object, high);
   EXPECT_NEAR(hit.distance, 0.78, 1e-6);
-  scene.SetPose(high, At(0.3, 0, 0.2));
+  scene.SetPose(high, testing::TranslationTo(0.3, 0, 0.2));
   hit = scene.CastRay(Eigen::Vector3d(0, 0, 1.0), Eigen::Vector3d(0, 0, -1));
   EXPECT_EQ(hit.object, 0);
   EXPECT_NEAR(hit.distance, 0.95, 1e-6);
@@ -43,7 +38,7 @@ TEST(RayCastingTest, NearerObjectOccludesAndPosesMove) {
 
 TEST(RayCastingTest, BatchMatchesSingleRays) {
   RayCastScene scene;
-  scene.AddObject(MakeCylinder(0.03, 0.1), At(0, 0, 0), "cyl");
+  scene.AddObject(MakeCylinder(0.03, 0.1), testing::TranslationTo(0, 0, 0), "cyl");
   std::vector<RayQuery> rays;
   for (int i = 0; i < 600; ++i) {
     RayQuery q;
@@ -70,7 +65,7 @@ TEST(RayCastingTest, BatchMatchesSingleRays) {
 
 TEST(RayCastingTest, ClosestPointOnBoxFacesEdgesAndInside) {
   RayCastScene scene;
-  scene.AddObject(MakeBox(0.1, 0.1, 0.1), At(1, 0, 0), "box");  // x ∈ [0.95, 1.05], z ∈ [0, 0.1]
+  scene.AddObject(MakeBox(0.1, 0.1, 0.1), testing::TranslationTo(1, 0, 0), "box");  // x ∈ [0.95, 1.05], z ∈ [0, 0.1]
   ClosestPoint c = scene.FindClosestPoint(0, Eigen::Vector3d(1, 0, 0.3));
   ASSERT_TRUE(c.found());
   EXPECT_NEAR(c.distance, 0.2, 1e-6);
@@ -86,8 +81,8 @@ TEST(RayCastingTest, ClosestPointOnBoxFacesEdgesAndInside) {
 TEST(RayCastingTest, BadInputThrows) {
   RayCastScene scene;
   TriangleMesh empty;
-  EXPECT_THROW(scene.AddObject(empty, At(0, 0, 0), "empty"), InputError);
-  Eigen::Isometry3d bad = At(0, 0, 0);
+  EXPECT_THROW(scene.AddObject(empty, testing::TranslationTo(0, 0, 0), "empty"), InputError);
+  Eigen::Isometry3d bad = testing::TranslationTo(0, 0, 0);
   bad.linear() *= 2;
   EXPECT_THROW(scene.AddObject(MakeBox(0.1, 0.1, 0.1), bad, "scaled"), InputError);
   try {

@@ -6,11 +6,10 @@
 
 #include "core/error.h"
 #include "core/task_synthesizer.h"
+#include "core/units.h"
 
 namespace pbd {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(RepetitiveMotionTest, SpectrogramOfSinusoidPeaksAtItsBin) {
   // 4 cycles per 19 frames: bin 4 of the 19-point transform.

@@ -8,11 +8,10 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/units.h"
 
 namespace pbd {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 RobotLink Link(const std::string& name) {
   RobotLink link;

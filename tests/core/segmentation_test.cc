@@ -8,6 +8,7 @@
 
 #include "core/demo_synthesizer.h"
 #include "core/error.h"
+#include "tests/test_support.h"
 
 namespace pbd {
 namespace {
@@ -114,14 +115,8 @@ GeneratedTask Generate(const GenParams& g) {
   return out;
 }
 
-std::vector<int> Frames(const Segmentation& s) {
-  std::vector<int> f;
-  for (const Breakpoint& b : s.breakpoints) f.push_back(b.frame);
-  return f;
-}
-
 void ExpectWithinOneFrame(const Segmentation& seg, const std::vector<int>& truth) {
-  ASSERT_EQ(Frames(seg).size(), truth.size());
+  ASSERT_EQ(testing::BreakpointFrames(seg).size(), truth.size());
   for (size_t i = 0; i < truth.size(); ++i) {
     EXPECT_LE(std::abs(seg.breakpoints[i].frame - truth[i]), 1)
         << "breakpoint " << i << ": got frame " << seg.breakpoints[i].frame << ", truth " << truth[i];
@@ -219,7 +214,7 @@ TEST(SegmentationTest, FastEqualsExhaustiveOnGeneratedCases) {
     const bool distinct = !ref.runner_up ||
                           ref.runner_up->objective - ref.best.objective > 1e-9 * ref.best.objective;
     if (!distinct) continue;
-    EXPECT_EQ(Frames(fast.best), Frames(ref.best));
+    EXPECT_EQ(testing::BreakpointFrames(fast.best), testing::BreakpointFrames(ref.best));
     ASSERT_EQ(fast.runner_up.has_value(), ref.runner_up.has_value());
     if (ref.runner_up) {
       ++compared_runner_up;
@@ -331,7 +326,7 @@ TEST(SegmentationTest, ConfidencePointsAtTheAmbiguousBreakpoint) {
     EXPECT_GT(ungrasp.delta_objective, 0);
     EXPECT_LT(ungrasp.relative_margin, 0.2);
     ASSERT_TRUE(r.runner_up.has_value());
-    EXPECT_EQ(Frames(*r.runner_up), (std::vector<int>{g.truth[0], other}));
+    EXPECT_EQ(testing::BreakpointFrames(*r.runner_up), (std::vector<int>{g.truth[0], other}));
     EXPECT_NEAR(r.runner_up->objective - r.best.objective, ungrasp.delta_objective, 1e-15);
   }
 }
@@ -350,15 +345,15 @@ TEST(SegmentationTest, PhaseBoundsAreConditionsOfBothSearches) {
   unbounded.max_pregrasp_candidates = -1;
   const SegmentationResult free_fast = FindSegmentation(g.profiles, cand, unbounded);
   ASSERT_EQ(free_fast.best.num_subtasks, 1);
-  EXPECT_EQ(Frames(free_fast.best), g.truth);
+  EXPECT_EQ(testing::BreakpointFrames(free_fast.best), g.truth);
   // With at most 3 candidates inside a pregrasp phase, the true first reach (4 inside) is invalid
   // for both searches alike.
   SegmentationParams bounded;
   bounded.max_pregrasp_candidates = 3;
   const SegmentationResult fast = FindSegmentation(g.profiles, cand, bounded);
   const SegmentationResult ref = FindSegmentationExhaustive(g.profiles, cand, bounded);
-  EXPECT_EQ(Frames(fast.best), Frames(ref.best));
-  EXPECT_NE(Frames(fast.best), g.truth);
+  EXPECT_EQ(testing::BreakpointFrames(fast.best), testing::BreakpointFrames(ref.best));
+  EXPECT_NE(testing::BreakpointFrames(fast.best), g.truth);
   // A span bound below the first reach's length (truth[0] / 5 s) leaves no valid segmentation.
   SegmentationParams short_reach;
   short_reach.max_pregrasp_s = 0.5 * g.truth[0] / gp.rate;

@@ -9,6 +9,7 @@
 #include "core/motion_profiles.h"
 #include "core/units.h"
 #include "core/segmentation.h"
+#include "tests/test_support.h"
 
 namespace pbd {
 namespace {
@@ -55,19 +56,13 @@ TaskSynthesisParams TableShaped(const std::vector<int>& b, int n, double rate, d
   return p;
 }
 
-std::vector<int> Frames(const Segmentation& s) {
-  std::vector<int> f;
-  for (const Breakpoint& b : s.breakpoints) f.push_back(b.frame);
-  return f;
-}
-
 SegmentationResult Segment(const Demonstration& demo) {
   const HandModel model = HandModel::Make(demo.hand);
   return FindSegmentation(CalcMotionProfiles(demo, model));
 }
 
 void ExpectWithinOneFrame(const SegmentationResult& r, const std::vector<int>& truth) {
-  ASSERT_EQ(Frames(r.best).size(), truth.size()) << ::testing::PrintToString(Frames(r.best));
+  ASSERT_EQ(testing::BreakpointFrames(r.best).size(), truth.size()) << ::testing::PrintToString(testing::BreakpointFrames(r.best));
   for (size_t i = 0; i < truth.size(); ++i) {
     EXPECT_LE(std::abs(r.best.breakpoints[i].frame - truth[i]), 1)
         << "breakpoint " << i << ": got " << r.best.breakpoints[i].frame << ", truth " << truth[i];

@@ -12,7 +12,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string ErrorOf(std::string_view text) {
+std::string CsvErrorOf(std::string_view text) {
   try {
     ParseCsv(text, "x.csv");
   } catch (const InputError& e) {
@@ -41,11 +41,11 @@ TEST(CsvTest, HandlesCrLfAndBom) {
 }
 
 TEST(CsvTest, ErrorsNameLineAndColumn) {
-  EXPECT_EQ(ErrorOf(""), "x.csv: empty file, expected a header line");
-  EXPECT_EQ(ErrorOf("t,a\n0,1,2\n"), "x.csv:2: expected 2 fields (as the header), got 3");
-  EXPECT_EQ(ErrorOf("t,a\n0,\"1\n"), "x.csv:2: unterminated quoted field");
-  EXPECT_EQ(ErrorOf("t,t\n"), "x.csv:1: duplicate header column 't'");
-  EXPECT_EQ(ErrorOf("t,,a\n"), "x.csv:1: header column 2 has no name");
+  EXPECT_EQ(CsvErrorOf(""), "x.csv: empty file, expected a header line");
+  EXPECT_EQ(CsvErrorOf("t,a\n0,1,2\n"), "x.csv:2: expected 2 fields (as the header), got 3");
+  EXPECT_EQ(CsvErrorOf("t,a\n0,\"1\n"), "x.csv:2: unterminated quoted field");
+  EXPECT_EQ(CsvErrorOf("t,t\n"), "x.csv:1: duplicate header column 't'");
+  EXPECT_EQ(CsvErrorOf("t,,a\n"), "x.csv:1: header column 2 has no name");
   const CsvTable t = ParseCsv("t,a\n0,abc\n1,nan\n2,\n3,1e999\n", "x.csv");
   auto number_error = [&](size_t row, bool allow_nan) {
     try {
@@ -61,7 +61,7 @@ TEST(CsvTest, ErrorsNameLineAndColumn) {
   EXPECT_TRUE(std::isnan(t.Number(2, 1, true)));
   EXPECT_EQ(number_error(2, false), "x.csv:4: column 'a': expected a number, got ''");
   EXPECT_EQ(number_error(3, false), "x.csv:5: column 'a': expected a number, got '1e999'");
-  EXPECT_THAT(ErrorOf(std::string("t\n\0\n", 4)), HasSubstr("NUL byte"));
+  EXPECT_THAT(CsvErrorOf(std::string("t\n\0\n", 4)), HasSubstr("NUL byte"));
   try {
     t.RequireColumn("b");
     FAIL() << "expected an error";

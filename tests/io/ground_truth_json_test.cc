@@ -22,7 +22,7 @@ TaskTruth SampleTruth() {
   return MakeTaskDemonstration(p).truth;
 }
 
-std::string ErrorOf(const std::string& text) {
+std::string TruthErrorOf(const std::string& text) {
   try {
     ParseGroundTruthJson(text, "t.truth.json", nullptr);
   } catch (const InputError& e) {
@@ -81,14 +81,14 @@ TEST(GroundTruthJsonTest, RejectsBadInputWithOneLineMessages) {
   {
     nlohmann::json j = good;
     j["extra"] = 1;
-    EXPECT_EQ(ErrorOf(j.dump()),
+    EXPECT_EQ(TruthErrorOf(j.dump()),
               "t.truth.json: unknown key 'extra', expected one of depart_start, dropped, end, format, frame_phase, "
               "rate, recording, seed, subtasks, units, version");
   }
   {
     nlohmann::json j = good;
     j["subtasks"][1]["kind"] = "glue";
-    EXPECT_EQ(ErrorOf(j.dump()),
+    EXPECT_EQ(TruthErrorOf(j.dump()),
               "t.truth.json: field 'subtasks[1].kind': expected \"pick_and_place\", \"insert\" or \"screw\", got "
               "\"glue\"");
   }
@@ -96,34 +96,34 @@ TEST(GroundTruthJsonTest, RejectsBadInputWithOneLineMessages) {
     nlohmann::json j = good;
     j["subtasks"][1]["grasp_frame"] = j["subtasks"][0]["ungrasp_frame"];
     const int u = j["subtasks"][0]["ungrasp_frame"].get<int>();
-    EXPECT_EQ(ErrorOf(j.dump()), "t.truth.json: field 'subtasks[1].grasp_frame': expected a frame in " +
+    EXPECT_EQ(TruthErrorOf(j.dump()), "t.truth.json: field 'subtasks[1].grasp_frame': expected a frame in " +
                                      std::to_string(u + 1) + ".." +
                                      std::to_string(good["frame_phase"].size() - 1) + ", got " + std::to_string(u));
   }
   {
     nlohmann::json j = good;
     j["frame_phase"][3] = "resting";
-    EXPECT_EQ(ErrorOf(j.dump()),
+    EXPECT_EQ(TruthErrorOf(j.dump()),
               "t.truth.json: field 'frame_phase[3]': expected one of \"pregrasp\", \"grasp\", \"manipulation\", "
               "\"ungrasp\", \"depart\", got \"resting\"");
   }
   {
     nlohmann::json j = good;
     j["subtasks"][0].erase("X_OH_grasp");
-    EXPECT_EQ(ErrorOf(j.dump()), "t.truth.json: missing field 'subtasks[0].X_OH_grasp'");
+    EXPECT_EQ(TruthErrorOf(j.dump()), "t.truth.json: missing field 'subtasks[0].X_OH_grasp'");
   }
   {
     nlohmann::json j = good;
     j["format"] = "pbd-segmentation";
-    EXPECT_EQ(ErrorOf(j.dump()), "t.truth.json: field 'format': expected \"pbd-task-truth\", got \"pbd-segmentation\"");
+    EXPECT_EQ(TruthErrorOf(j.dump()), "t.truth.json: field 'format': expected \"pbd-task-truth\", got \"pbd-segmentation\"");
   }
   {
     nlohmann::json j = good;
     j["dropped"] = {3, 3};
-    EXPECT_EQ(ErrorOf(j.dump()), "t.truth.json: field 'dropped[1]': expected an integer ≥ 4, got 3");
+    EXPECT_EQ(TruthErrorOf(j.dump()), "t.truth.json: field 'dropped[1]': expected an integer ≥ 4, got 3");
   }
-  EXPECT_EQ(ErrorOf("{").rfind("t.truth.json: invalid JSON: ", 0), 0u);
-  EXPECT_EQ(ErrorOf("{").find('\n'), std::string::npos);
+  EXPECT_EQ(TruthErrorOf("{").rfind("t.truth.json: invalid JSON: ", 0), 0u);
+  EXPECT_EQ(TruthErrorOf("{").find('\n'), std::string::npos);
 }
 
 }  // namespace

@@ -8,11 +8,10 @@
 
 #include "core/error.h"
 #include "tests/test_support.h"
+#include "core/units.h"
 
 namespace pbd {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::filesystem::path RobotAsset(const std::string& name) { return testing::AssetDir() / "robots" / name; }
 

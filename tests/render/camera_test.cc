@@ -95,6 +95,30 @@ TEST(CameraTest, RejectsInvalidCameras) {
                InputError);
 }
 
+TEST(CameraTest, FramingFromADirectionLooksAlongItWithZUp) {
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(0.2, -0.4, 0), Eigen::Vector3d(0.6, 0.1, 0.3));
+  // The presets are directions: the same camera either way.
+  for (CameraPreset preset : {CameraPreset::kFront, CameraPreset::kSide, CameraPreset::kTop, CameraPreset::kIso}) {
+    const Camera a = MakeFramingCamera(box, preset, 4.0 / 3.0, 1.05);
+    const Camera b = MakeFramingCameraFrom(box, 3.0 * CalcPresetDirection(preset), 4.0 / 3.0, 1.05);
+    EXPECT_LT((a.p_WE - b.p_WE).norm(), 1e-12) << CameraPresetName(preset);
+    EXPECT_EQ(a.up_W, b.up_W) << CameraPresetName(preset);
+  }
+  EXPECT_NEAR(CalcPresetDirection(CameraPreset::kIso).norm(), 1.0, 1e-12);
+  // Turned 90° about z from the side preset: from +y, z up, the box's centre in the middle.
+  const Camera c = MakeFramingCameraFrom(box, Eigen::Vector3d(0, 2, 0), 1.0);
+  const Eigen::Vector3d back = (c.p_WE - c.p_WT).normalized();
+  EXPECT_LT((back - Eigen::Vector3d::UnitY()).norm(), 1e-12);
+  EXPECT_EQ(c.up_W, Eigen::Vector3d::UnitZ());
+  EXPECT_LT((c.p_WT - box.center()).norm(), 1e-12);
+  // Straight down (within 0.1° of −z): y up.
+  EXPECT_EQ(MakeFramingCameraFrom(box, Eigen::Vector3d(1e-5, 0, -1), 1.0).up_W, Eigen::Vector3d::UnitY());
+  EXPECT_THAT([&] { MakeFramingCameraFrom(box, Eigen::Vector3d::Zero(), 1.0); },
+              ::testing::ThrowsMessage<InputError>(
+                  ::testing::StrEq("camera framing: direction: expected a finite non-zero vector, got (0, 0, 0)")));
+  EXPECT_THROW(MakeFramingCameraFrom(box, Eigen::Vector3d(std::nan(""), 0, 1), 1.0), InputError);
+}
+
 TEST(CameraTest, PresetNamesRoundTrip) {
   for (CameraPreset preset : {CameraPreset::kFront, CameraPreset::kSide, CameraPreset::kTop, CameraPreset::kIso}) {
     EXPECT_EQ(ParseCameraPreset(CameraPresetName(preset)), preset);

@@ -2,8 +2,13 @@
 // content, a pixel probe, and goldens through both renderers, on the bundled pick-and-place.
 #include "sessions/contact_web_scene.h"
 
+#include <cmath>
+#include <cstdio>
+#include <set>
+
 #include <gtest/gtest.h>
 
+#include "core/units.h"
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "sessions/pipeline.h"
@@ -53,12 +58,12 @@ TEST(ContactWebSceneTest, VirtualFingerColoursAreDistinct) {
   EXPECT_EQ(FindVirtualFinger(c, 4), -1);
 }
 
-void CheckView(render::RendererKind kind, const std::string& golden) {
+void CheckContactWebView(render::RendererKind kind, const std::string& golden) {
   const Fixture& f = Bundled();
   const SubtaskResult& s = f.results.subtasks[0];
   const render::Scene scene = MakeContactWebScene(f.demo, s, f.inputs.objects);
-  const render::Camera camera = render::MakeFramingCamera(render::CalcSceneBounds(scene), render::CameraPreset::kIso,
-                                                          640.0 / 480.0, 1.02);
+  // As the report frames it: the turn of the iso view that sees every virtual finger's contacts.
+  const render::Camera camera = MakeContactWebCamera(scene, *s.grasp, 640.0 / 480.0, 1.02);
   render::RenderOptions o;
   const render::Image image = render::Renderer::Make(kind)->Render(scene, camera, o);
   testing::ExpectMatchesGolden(image, golden);
@@ -84,8 +89,41 @@ void CheckView(render::RendererKind kind, const std::string& golden) {
   }
 }
 
-TEST(ContactWebSceneTest, GoldenEgl) { CheckView(render::RendererKind::kEgl, "contact_web_pick_and_place_egl"); }
-TEST(ContactWebSceneTest, GoldenEmbree) { CheckView(render::RendererKind::kEmbree, "contact_web_pick_and_place_embree"); }
+// The virtual fingers with a contact whose outward normal is within 85° of the direction to the
+// camera's eye (MakeContactWebCamera's rule).
+std::set<int> VirtualFingersSeen(const render::Camera& camera, const GraspRecognition& g) {
+  std::set<int> seen;
+  for (const ContactPoint& c : g.contacts) {
+    if (c.n_W.normalized().dot((camera.p_WE - c.p_WQ).normalized()) >= std::cos(DegToRad(85.0))) {
+      seen.insert(FindVirtualFinger(g.best, c.finger));
+    }
+  }
+  return seen;
+}
+
+TEST(ContactWebSceneTest, TheCameraTurnsUntilEveryVirtualFingerIsSeen) {
+  const Fixture& f = Bundled();
+  const SubtaskResult& s = f.results.subtasks[0];
+  ASSERT_TRUE(s.grasp);
+  ASSERT_EQ(s.grasp->best.vfs.size(), 3u);  // {(0)(1)(2345)}
+  const render::Scene scene = MakeContactWebScene(f.demo, s, f.inputs.objects);
+  // From the iso preset the cylinder hides the palm (VF1) and the thumb (VF2): only the fingers show.
+  const render::Camera iso = render::MakeFramingCamera(render::CalcSceneBounds(scene), render::CameraPreset::kIso, 640.0 / 480.0, 1.02);
+  EXPECT_EQ(VirtualFingersSeen(iso, *s.grasp), (std::set<int>{2}));
+  const render::Camera camera = MakeContactWebCamera(scene, *s.grasp, 640.0 / 480.0, 1.02);
+  EXPECT_EQ(VirtualFingersSeen(camera, *s.grasp), (std::set<int>{0, 1, 2}));
+  // The same framing (distance, target, up), turned about the vertical by a multiple of 30°.
+  const Eigen::Vector3d a = iso.p_WE - iso.p_WT, b = camera.p_WE - camera.p_WT;
+  EXPECT_NEAR(a.norm(), b.norm(), 1e-9);
+  EXPECT_NEAR(a.z(), b.z(), 1e-9);
+  EXPECT_LT((iso.p_WT - camera.p_WT).norm(), 1e-12);
+  const double turn = RadToDeg(std::atan2(a.x() * b.y() - a.y() * b.x(), a.x() * b.x() + a.y() * b.y()));
+  std::printf("[ report   ] contact-web camera: turned %.0f° from iso\n", turn);
+  EXPECT_NEAR(turn, -60.0, 1e-6);  // -30° still hides the thumb
+}
+
+TEST(ContactWebSceneTest, GoldenEgl) { CheckContactWebView(render::RendererKind::kEgl, "contact_web_pick_and_place_egl"); }
+TEST(ContactWebSceneTest, GoldenEmbree) { CheckContactWebView(render::RendererKind::kEmbree, "contact_web_pick_and_place_embree"); }
 
 }  // namespace
 }  // namespace pbd

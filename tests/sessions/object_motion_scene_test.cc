@@ -65,7 +65,7 @@ TEST(ObjectMotionSceneTest, TheObjectAtEvenlySpacedFramesLightToDeepWithItsPath)
   EXPECT_TRUE(frames.empty());
 }
 
-void CheckView(render::RendererKind kind, const std::string& golden) {
+void CheckObjectMotionView(render::RendererKind kind, const std::string& golden) {
   const Fixture& f = Chapter8();
   std::vector<int> frames;
   const render::Scene scene = MakeObjectMotionScene(f.demo, f.results.subtasks[1], f.inputs.objects, 5, &frames);
@@ -75,8 +75,8 @@ void CheckView(render::RendererKind kind, const std::string& golden) {
   testing::ExpectMatchesGolden(render::Renderer::Make(kind)->Render(scene, camera, o), golden);
 }
 
-TEST(ObjectMotionSceneTest, GoldenEgl) { CheckView(render::RendererKind::kEgl, "object_motion_chapter8_peg_egl"); }
-TEST(ObjectMotionSceneTest, GoldenEmbree) { CheckView(render::RendererKind::kEmbree, "object_motion_chapter8_peg_embree"); }
+TEST(ObjectMotionSceneTest, GoldenEgl) { CheckObjectMotionView(render::RendererKind::kEgl, "object_motion_chapter8_peg_egl"); }
+TEST(ObjectMotionSceneTest, GoldenEmbree) { CheckObjectMotionView(render::RendererKind::kEmbree, "object_motion_chapter8_peg_embree"); }
 
 }  // namespace
 }  // namespace pbd

@@ -18,15 +18,15 @@ namespace {
 constexpr int kWidth = 640;
 constexpr int kHeight = 480;
 
-struct PickAndPlace {
+struct PickAndPlaceScene {
   Demonstration demo;
   std::vector<LoadedObject> objects;
   int grasp_frame = 0;
 };
 
-PickAndPlace LoadPickAndPlace() {
+PickAndPlaceScene LoadPickAndPlace() {
   const auto path = testing::AssetDir() / "recordings" / "pick_and_place_cylinder.json";
-  PickAndPlace p;
+  PickAndPlaceScene p;
   p.demo = LoadRecording(path);
   p.objects = LoadSceneObjects(p.demo, path.parent_path());
   p.grasp_frame = FindNearestFrame(p.demo, 3.0);
@@ -34,7 +34,7 @@ PickAndPlace LoadPickAndPlace() {
 }
 
 render::Image RenderGraspView(render::RendererKind kind) {
-  const PickAndPlace p = LoadPickAndPlace();
+  const PickAndPlaceScene p = LoadPickAndPlace();
   const render::Scene scene = MakeHandObjectScene(p.demo, p.grasp_frame, p.objects);
   const render::Camera camera =
       render::MakeFramingCamera(render::CalcSceneBounds(scene), render::CameraPreset::kIso, double(kWidth) / kHeight);
@@ -45,7 +45,7 @@ render::Image RenderGraspView(render::RendererKind kind) {
 }
 
 TEST(SceneBuilderTest, HandSceneHasSegmentsPalmFingertipsAndObject) {
-  const PickAndPlace p = LoadPickAndPlace();
+  const PickAndPlaceScene p = LoadPickAndPlace();
   EXPECT_NEAR(p.demo.frames[p.grasp_frame].t, 3.0, 1e-9);
   const render::Scene scene = MakeHandObjectScene(p.demo, p.grasp_frame, p.objects);
   ASSERT_EQ(scene.capsules.size(), 15u);

@@ -87,7 +87,7 @@ TEST(ViewLegendsTest, AnnotatedContactWebGolden) {
   const SubtaskResult& receptacle = f.results.subtasks.at(0);
   const render::Scene web = MakeContactWebScene(f.demo, receptacle, f.inputs.objects);
   SceneDrawer drawer(render::RendererKind::kEgl, 1);
-  const render::Image image = drawer.DrawAnnotated(web, FrameOn(web, render::CameraPreset::kIso, 640.0 / 480.0, 1.02), 640, 480,
+  const render::Image image = drawer.DrawAnnotated(web, MakeContactWebCamera(web, *receptacle.grasp, 640.0 / 480.0, 1.02), 640, 480,
                                                    MakeContactWebLegend(*receptacle.grasp, "receptacle"));
   EXPECT_TRUE(drawer.annotation_note().empty()) << drawer.annotation_note();
   testing::ExpectMatchesGolden(image, "contact_web_chapter8_receptacle_annotated");

@@ -18,7 +18,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-CameraRig MakeRig() {
+CameraRig MakeCalibrationRig() {
   const CameraIntrinsics K{800, 790, 322.0, 236.5};
   CameraRig rig = MakeVergedRig({0, 0, 1.0}, {1, 0, 0}, {0.0, 0.15, 0.35, 0.6}, {0.3, 2.5, 1.0}, K, 640, 480);
   rig.cameras[2].intrinsics = {810, 805, 318.0, 241.0};  // the cameras differ
@@ -62,7 +62,7 @@ std::vector<std::string> Names(const CameraRig& rig) {
 }
 
 TEST(DotGridTest, FindsEveryDotInTheBoardsOrder) {
-  const CameraRig rig = MakeRig();
+  const CameraRig rig = MakeCalibrationRig();
   const DotGrid grid;
   const Eigen::Isometry3d X_WB = BoardPose(grid, 2.2, 0.3, -0.2);
   const std::vector<GrayImage> images = RenderCalibrationImages(rig, grid, X_WB);
@@ -85,7 +85,7 @@ TEST(DotGridTest, FindsEveryDotInTheBoardsOrder) {
 }
 
 TEST(CalibrationTest, RecoversTheRenderedRig) {
-  const CameraRig truth = MakeRig();
+  const CameraRig truth = MakeCalibrationRig();
   const DotGrid grid;
   const RigCalibration cal = CalibrateRig(RenderViews(truth, grid), Names(truth), grid);
   double focal = 0, centre = 0;
@@ -115,7 +115,7 @@ TEST(CalibrationTest, RecoversTheRenderedRig) {
 }
 
 TEST(CalibrationTest, TooFewViewsOrDotsNotFoundAreClearErrors) {
-  const CameraRig truth = MakeRig();
+  const CameraRig truth = MakeCalibrationRig();
   const DotGrid grid;
   std::vector<std::vector<GrayImage>> views = RenderViews(truth, grid);
   const std::vector<std::string> names = Names(truth);

@@ -23,7 +23,7 @@ using ::testing::HasSubstr;
 
 // The Version 2 rig (§3.2, §C.1): four cameras on a 0.6 m bar 1 m above the floor, verged onto a
 // point 2.5 m ahead of the bar's centre; uneven baselines (0.15, 0.35, 0.6 m from the reference).
-CameraRig MakeRig(int width = 640, int height = 480, double f = 800) {
+CameraRig MakeStereoRig(int width = 640, int height = 480, double f = 800) {
   const CameraIntrinsics K{f, f, (width - 1) / 2.0, (height - 1) / 2.0};
   return MakeVergedRig({0, 0, 1.0}, {1, 0, 0}, {0.0, 0.15, 0.35, 0.6}, {0.3, 2.5, 1.0}, K, width, height);
 }
@@ -50,7 +50,7 @@ Eigen::Isometry3d Pose(const Eigen::Vector3d& p, double yaw) {
 }
 
 TEST(CameraRigTest, VergedRigLooksAtTheFixationPoint) {
-  const CameraRig rig = MakeRig();
+  const CameraRig rig = MakeStereoRig();
   ASSERT_EQ(rig.cameras.size(), 4u);
   EXPECT_EQ(rig.cameras[0].name, "camera1");
   for (const RigCamera& c : rig.cameras) {
@@ -143,7 +143,7 @@ DepthCheck CheckDepth(const RayCastScene& scene, const RigCamera& ref, const Ran
 // The plane, 1.8 m ahead and turned 20° about the vertical: the recovered points lie on it to about
 // a millimetre, nearly all of it gets a depth, and nothing where there is no surface.
 TEST(StereoDepthTest, RecoversARenderedPlane) {
-  const CameraRig rig = MakeRig();
+  const CameraRig rig = MakeStereoRig();
   RayCastScene scene;
   const Eigen::Isometry3d X_WO = Pose({0.3, 1.8, 0.0}, 20.0 * M_PI / 180);
   scene.AddObject(MakeBox(2.0, 0.02, 1.6), X_WO, "plane");
@@ -169,7 +169,7 @@ TEST(StereoDepthTest, RecoversARenderedPlane) {
 
 // The cylinder (r = 15 cm) 3 m ahead, near the far end of the thesis's 1.5–3.5 m.
 TEST(StereoDepthTest, RecoversARenderedCylinder) {
-  const CameraRig rig = MakeRig();
+  const CameraRig rig = MakeStereoRig();
   RayCastScene scene;
   const double r = 0.15;
   scene.AddObject(MakeCylinder(r, 1.2, 128), Pose({0.3, 3.0, 0.4}, 0), "cylinder");
@@ -190,7 +190,7 @@ TEST(StereoDepthTest, RecoversARenderedCylinder) {
 }
 
 TEST(StereoDepthTest, BadInputIsAClearError) {
-  const CameraRig rig = MakeRig(64, 48, 80);
+  const CameraRig rig = MakeStereoRig(64, 48, 80);
   GrayImage image;
   image.width = 64;
   image.height = 48;
