@@ -62,7 +62,7 @@ endif()
 
 # The review report in headless Chromium and ajv validation of every emitted file
 # (tests/browser/report.test.mjs). Needs node, Debian's chromium and tests/browser/node_modules
-# (scripts/setup.sh --test installs them). Under the sanitizers it takes about 4.2 min on the
+# (scripts/setup.sh --test installs them). Under the sanitizers it takes about 2.4 min on the
 # 2-core CI machine (it renders a report with a robot's execution video): the timeout leaves room.
 find_program(PBD_NODE node)
 if(PBD_NODE)
