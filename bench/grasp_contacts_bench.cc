@@ -88,11 +88,14 @@ Scene* SoupCan() {
   return s.get();
 }
 
-void RunContacts(benchmark::State& state, Scene& s) {
+// `smallest_first`: the pipeline's order of the palm's pieces (HandContactParams::palm_smallest_first).
+void RunContacts(benchmark::State& state, Scene& s, bool smallest_first = false) {
   state.counters["triangles"] = static_cast<double>(s.object->mesh().triangles.size());
+  pbd::HandContactParams params;
+  params.palm_smallest_first = smallest_first;
   for (auto _ : state) {
     benchmark::DoNotOptimize(
-        pbd::CalcHandContacts(s.model, s.grasp.q, s.grasp.X_WH, *s.object, s.grasp.X_WO));
+        pbd::CalcHandContacts(s.model, s.grasp.q, s.grasp.X_WH, *s.object, s.grasp.X_WO, params));
   }
 }
 
@@ -111,6 +114,9 @@ void RunAdjustment(benchmark::State& state, Scene& s) {
 
 void BM_HandContacts_Cylinder20k(benchmark::State& state) { RunContacts(state, Cylinder20k()); }
 BENCHMARK(BM_HandContacts_Cylinder20k)->Unit(benchmark::kMicrosecond);
+
+void BM_HandContacts_Cylinder20k_PipelineOrder(benchmark::State& state) { RunContacts(state, Cylinder20k(), true); }
+BENCHMARK(BM_HandContacts_Cylinder20k_PipelineOrder)->Unit(benchmark::kMicrosecond);
 
 void BM_AdjustHandPose_Cylinder20k(benchmark::State& state) { RunAdjustment(state, Cylinder20k()); }
 BENCHMARK(BM_AdjustHandPose_Cylinder20k)->Unit(benchmark::kMillisecond);
@@ -132,6 +138,16 @@ void BM_HandContacts_SoupCan(benchmark::State& state) {
   RunContacts(state, *SoupCan());
 }
 BENCHMARK(BM_HandContacts_SoupCan)->Unit(benchmark::kMicrosecond);
+
+// As the pipeline evaluates a frame: the palm's pieces smallest first.
+void BM_HandContacts_SoupCan_PipelineOrder(benchmark::State& state) {
+  if (SoupCan() == nullptr) {
+    state.SkipWithError("shared data absent");
+    return;
+  }
+  RunContacts(state, *SoupCan(), true);
+}
+BENCHMARK(BM_HandContacts_SoupCan_PipelineOrder)->Unit(benchmark::kMicrosecond);
 
 void BM_AdjustHandPose_SoupCan(benchmark::State& state) {
   if (SoupCan() == nullptr) {

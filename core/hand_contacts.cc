@@ -98,12 +98,15 @@ HandContacts CalcHandContacts(const HandModel& model, const HandJoints& q, const
     part.segment = 0;
     double best = std::numeric_limits<double>::infinity();
     bool penetrating = false;
-    // Each piece's bound: its centroid's distance to the surface less its bounding radius. Pieces
-    // are queried exactly (FCL, the costly part) in ascending bound, while the bound can still beat
-    // the best and the tolerance.
+    // Each piece's bound: its centroid's distance to the surface less its bounding radius. The
+    // pieces that may be within tolerance (bound ≤ tolerance) are queried exactly (FCL, the costly
+    // part: its cost grows with the piece's size) in ascending bound or, palm_smallest_first,
+    // smallest first, until one is within tolerance; whether the palm touches does not depend on
+    // the order.
     struct Piece {
       std::vector<Eigen::Vector3d> p_OV;
       double bound = 0;
+      double radius = 0;  // bounding radius about the centroid
     };
     std::vector<Piece> pieces;
     for (const PalmPiece& piece : model.palm()) {
@@ -118,9 +121,15 @@ HandContacts CalcHandContacts(const HandModel& model, const HandJoints& q, const
       for (const Eigen::Vector3d& v : pc.p_OV) radius = std::max(radius, (v - c).norm());
       const double box = object.CalcBoundsDistance(c) - radius;
       pc.bound = box > tol ? box : object.CalcPointDistance(c).distance - radius;
+      pc.radius = radius;
       pieces.push_back(std::move(pc));
     }
-    std::stable_sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.bound < b.bound; });
+    const bool smallest_first = params.palm_smallest_first;
+    std::stable_sort(pieces.begin(), pieces.end(), [tol, smallest_first](const Piece& a, const Piece& b) {
+      const bool near_a = a.bound <= tol, near_b = b.bound <= tol;
+      if (!smallest_first || near_a != near_b || !near_a) return a.bound < b.bound;
+      return a.radius < b.radius;
+    });
     for (const Piece& pc : pieces) {
       if (best <= tol) {
         // Touching already: the other pieces matter only if they interpenetrate.

@@ -28,6 +28,14 @@ struct HandContactParams {
   /// split equally over that finger's contacts along the inward object normal. Absent: no force
   /// is set and MakeContactWeb applies the §5.7.1 equal-force assumption (1 N per finger).
   std::optional<std::array<double, kNumContactFingers>> finger_forces;
+  /// The order in which the palm's pieces that may be within tolerance get their exact (costly)
+  /// distance, until one is within tolerance. false: nearest bound first. true: smallest piece
+  /// first — about half the time when the palm touches a dense mesh (the slab's distance is most of
+  /// it). Which parts touch, the contacts and interpenetration are the same either way; only the
+  /// palm's reported `distance` when it touches may be another piece's (docs/grasp-recognition.md
+  /// "Contacts from the hand model"). The pipeline uses true; the synthesizers, whose solvers read
+  /// the palm's distance, false.
+  bool palm_smallest_first = false;
 };
 
 /// Proximity of one hand part to the object, in W.
@@ -37,7 +45,8 @@ struct HandPartProximity {
   /// Signed surface-to-surface distance (m): ≤ 0 when the part penetrates the object. Beyond the
   /// tolerance it may be a lower bound (from bounding volumes). The palm: of its pieces, the
   /// nearest one queried — once one is within tolerance the others are only tested for
-  /// interpenetration (the costly convex distance is skipped).
+  /// interpenetration (the costly convex distance is skipped; HandContactParams::palm_smallest_first
+  /// says in which order); beyond the tolerance, the nearest piece.
   double distance = 0.0;
   bool penetrating = false;
   Eigen::Vector3d p_WQ = Eigen::Vector3d::Zero();  ///< nearest object point

@@ -200,7 +200,9 @@ GraspRecognition RecognizeGrasp(const PipelineInputs& in, const PipelineParams& 
                           "° frees the hand from '" + in.demo.objects[object_index].id + "'");
     }
   }
-  const HandContacts contacts = CalcHandContacts(in.hand, f.q, X_WH, object, X_WO, cp);
+  HandContactParams recognition = cp;
+  recognition.palm_smallest_first = true;  // the same contacts, about half the time on a dense mesh
+  const HandContacts contacts = CalcHandContacts(in.hand, f.q, X_WH, object, X_WO, recognition);
   g.contacts = contacts.contacts;
   if (contacts.penetrating) {
     warnings->push_back("frame " + std::to_string(frame) + ": the hand model penetrates '" +

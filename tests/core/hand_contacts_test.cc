@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/grasp_synthesizer.h"
 #include "core/primitive_shapes.h"
 #include "core/units.h"
 
@@ -104,6 +105,43 @@ TEST(HandContactsTest, ThumbAbductionIsTheMetacarpalElevationOutOfThePalmPlane) 
       }
     }
   }
+}
+
+TEST(HandContactsTest, ThePalmPiecesOrderChangesNothingButThePalmsDistance) {
+  // palm_smallest_first: the same touching parts, contacts and interpenetration; only the palm's
+  // distance when it touches may be another piece's — still within the tolerance.
+  const HandModel model = HandModel::Make({});
+  int palm_touching = 0;
+  for (SyntheticGraspKind kind : AllSyntheticGraspKinds()) {
+    const SyntheticGrasp g = MakeSyntheticGrasp(model, kind);
+    const CollisionObject object = CollisionObject::Make(g.mesh, "object");
+    for (double lift : {0.0, 0.004, 0.008}) {  // nearer than the grasp, too: some pieces penetrate
+      Eigen::Isometry3d X_WH = g.X_WH;
+      X_WH.translation() += X_WH.linear() * Eigen::Vector3d(0, 0, -lift);
+      HandContactParams fast;
+      fast.palm_smallest_first = true;
+      const HandContacts a = CalcHandContacts(model, g.q, X_WH, object, g.X_WO);
+      const HandContacts b = CalcHandContacts(model, g.q, X_WH, object, g.X_WO, fast);
+      ASSERT_EQ(a.contacts.size(), b.contacts.size()) << SyntheticGraspKindName(kind);
+      for (size_t i = 0; i < a.contacts.size(); ++i) {
+        EXPECT_EQ(a.contacts[i].finger, b.contacts[i].finger);
+        EXPECT_EQ(a.contacts[i].segment, b.contacts[i].segment);
+        EXPECT_EQ(a.contacts[i].p_WQ, b.contacts[i].p_WQ);
+        EXPECT_EQ(a.contacts[i].n_W, b.contacts[i].n_W);
+      }
+      EXPECT_EQ(a.penetrating, b.penetrating) << SyntheticGraspKindName(kind);
+      for (int k = 1; k < kNumHandParts; ++k) EXPECT_EQ(a.parts[k].distance, b.parts[k].distance);
+      EXPECT_EQ(a.parts[0].touching, b.parts[0].touching) << SyntheticGraspKindName(kind);
+      EXPECT_EQ(a.parts[0].penetrating, b.parts[0].penetrating) << SyntheticGraspKindName(kind);
+      if (a.parts[0].touching) {
+        ++palm_touching;
+        EXPECT_LE(b.parts[0].distance, 0.01);
+      } else {
+        EXPECT_EQ(a.parts[0].distance, b.parts[0].distance);
+      }
+    }
+  }
+  EXPECT_GE(palm_touching, 8);  // the power grasps at least
 }
 
 TEST(HandContactsTest, BadInputThrowsOneLineInputErrors) {
