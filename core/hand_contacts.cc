@@ -117,11 +117,9 @@ HandContacts CalcHandContacts(const HandModel& model, const HandJoints& q, const
         c += pc.p_OV.back();
       }
       c /= static_cast<double>(pc.p_OV.size());
-      double radius = 0;
-      for (const Eigen::Vector3d& v : pc.p_OV) radius = std::max(radius, (v - c).norm());
-      const double box = object.CalcBoundsDistance(c) - radius;
-      pc.bound = box > tol ? box : object.CalcPointDistance(c).distance - radius;
-      pc.radius = radius;
+      for (const Eigen::Vector3d& v : pc.p_OV) pc.radius = std::max(pc.radius, (v - c).norm());
+      const double box = object.CalcBoundsDistance(c) - pc.radius;
+      pc.bound = box > tol ? box : object.CalcPointDistance(c).distance - pc.radius;
       pieces.push_back(std::move(pc));
     }
     const bool smallest_first = params.palm_smallest_first;

@@ -3,7 +3,6 @@
 // framebuffer and reading it back. The drawing itself is panel_draw.cc.
 #define GL_GLEXT_PROTOTYPES 1
 #include <EGL/egl.h>
-#include <EGL/eglext.h>
 #include <GL/glcorearb.h>
 #include <imgui.h>
 #include <backends/imgui_impl_opengl3.h>

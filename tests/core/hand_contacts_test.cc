@@ -115,9 +115,9 @@ TEST(HandContactsTest, ThePalmPiecesOrderChangesNothingButThePalmsDistance) {
   for (SyntheticGraspKind kind : AllSyntheticGraspKinds()) {
     const SyntheticGrasp g = MakeSyntheticGrasp(model, kind);
     const CollisionObject object = CollisionObject::Make(g.mesh, "object");
-    for (double lift : {0.0, 0.004, 0.008}) {  // nearer than the grasp, too: some pieces penetrate
+    for (double push : {0.0, 0.004, 0.008}) {  // pushed volar, nearer than the grasp: some pieces penetrate
       Eigen::Isometry3d X_WH = g.X_WH;
-      X_WH.translation() += X_WH.linear() * Eigen::Vector3d(0, 0, -lift);
+      X_WH.translation() += X_WH.linear() * Eigen::Vector3d(0, 0, -push);
       HandContactParams fast;
       fast.palm_smallest_first = true;
       const HandContacts a = CalcHandContacts(model, g.q, X_WH, object, g.X_WO);
