@@ -432,16 +432,32 @@ void DrawStateDiagramContent(const Canvas& c0, const PanelRect& a, const StateDi
     Text(c0, c0.fonts->body, ImVec2(a.x0, a.y0), Hex(kFaint), "no segmentation");
     return;
   }
-  // Try zooms from 1 down to 0.55 until the wrapped layout fits the height.
+  // Try zooms from 1 down to 0.7 until the wrapped layout fits the height.
   float z = 1.0f;
   int per_row = 1, rows = 1;
   float node_w = 0, node_h = 0, row_h = 0, gap = 0;
   // First choice: everything in one row at a zoom ≥ 0.7; else the largest zoom whose wrapped rows fit.
+  // The gap between nodes is 84 units, or down to what its transition's label and detail need when
+  // that puts one more state on each row (the spare width is then spread over the gaps).
+  float widest_label = 0;  // at zoom 1 (px)
+  for (const DiagramTransition& tr : d.transitions) {
+    widest_label = std::max({widest_label, RichW(c0, c0.fonts->bold, c0.fonts->bold->FontSize, tr.label),
+                             TextW(c0.fonts->small, c0.fonts->small->FontSize, tr.detail)});
+  }
   auto layout = [&](float zz) {
     const float u = c0.s * zz;
-    node_w = 112 * u, node_h = 58 * u, gap = 84 * u, row_h = node_h + 84 * u;
-    per_row = std::max(1, static_cast<int>(std::floor((a.x1 - a.x0 - 34 * u - node_w) / (node_w + gap))) + 1);
+    const float gap_max = 84 * u, gap_min = std::max(48 * u, zz * widest_label + 8 * u);
+    node_w = 112 * u, node_h = 58 * u, row_h = node_h + 84 * u;
+    // The initial-state marker's margin; wrapped rows also keep the elbow connector's on the right.
+    float room = a.x1 - a.x0 - 34 * u;
+    const auto fit = [&] { return std::max(1, static_cast<int>(std::floor((room - node_w) / (node_w + std::min(gap_min, gap_max)))) + 1); };
+    per_row = fit();
+    if (per_row < n) {
+      room -= 14 * u;
+      per_row = fit();
+    }
     per_row = std::min(per_row, n);
+    gap = per_row > 1 ? std::min(gap_max, (room - per_row * node_w) / static_cast<float>(per_row - 1)) : gap_max;
     rows = (n + per_row - 1) / per_row;
     return rows * row_h + 10 * u <= a.y1 - a.y0;
   };

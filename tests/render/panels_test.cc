@@ -177,14 +177,14 @@ TEST(PanelsGoldenTest, StateDiagram) {
 // Too many rows for the panel: the rows that would be cut are left out and "… k more states"
 // says so. The left-out states are not drawn (renaming one changes nothing); the shown are.
 TEST(PanelsGoldenTest, StateDiagramTooTallSaysHowManyStatesAreLeftOut) {
-  const StateDiagramData d = MakeDiagram(4);  // 9 states: 2 per row at 400 px, 5 rows
+  const StateDiagramData d = MakeDiagram(4);  // 9 states: 3 per row at 400 px, 3 rows, 2 of them shown
   StateDiagramData last = d, first = d;
   last.states.back().name = "X";
   first.states.front().name = "X";
   const Image img = Panels().RenderStateDiagram(d, {400, 300, 1});
   EXPECT_EQ(img.rgb, Panels().RenderStateDiagram(last, {400, 300, 1}).rgb);
   EXPECT_NE(img.rgb, Panels().RenderStateDiagram(first, {400, 300, 1}).rgb);
-  // Tall enough for all five rows: the last state is drawn.
+  // Tall enough for all three rows: the last state is drawn.
   EXPECT_NE(Panels().RenderStateDiagram(d, {400, 700, 1}).rgb, Panels().RenderStateDiagram(last, {400, 700, 1}).rgb);
   testing::ExpectMatchesGolden(img, "panel_state_diagram_clipped");
 }
@@ -218,6 +218,22 @@ TEST(PanelsGoldenTest, ReviewScreen) {
   d.printout = MakePrintout();
   d.status = "Segmented: 2 subtasks \xC2\xB7 4 breakpoints \xC2\xB7 1 low-confidence";
   testing::ExpectMatchesGolden(Panels().RenderReviewScreen(d, {1024, 640, 1}), "panel_review_screen");
+}
+
+// The review screen's task-structure panel (1280 × 800, the report's): a 2-task's five states fit in
+// two rows of three once the gaps narrow to what their labels need; with 84-unit gaps two went on a
+// row and the depart state was left out (Chapter 8's review screen). Renaming it changes the image.
+TEST(PanelsTest, TheReviewScreenDiagramShowsEveryStateOfA2Task) {
+  ReviewScreenData d;
+  d.document = "synthetic.json";
+  d.view = Image::Make(320, 240);
+  d.profiles = MakeTwoTaskProfiles();
+  d.table = MakeTable1();
+  d.diagram = MakeDiagram(2);
+  d.printout = MakePrintout();
+  ReviewScreenData renamed = d;
+  renamed.diagram.states.back().name = "X";
+  EXPECT_NE(Panels().RenderReviewScreen(d, {1280, 800, 1}).rgb, Panels().RenderReviewScreen(renamed, {1280, 800, 1}).rgb);
 }
 
 // The breakpoint at frame 30 (ungrasp, solid) is a vertical line at layout.FrameToX(30): in the gap
