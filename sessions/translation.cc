@@ -654,6 +654,7 @@ TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& in
       const SubtaskPlanInput* subtask;
       bool holding;
       int frame;
+      const char* what;  // which key pose, for the reason
     };
     std::vector<KeyState> keys;
     for (const SubtaskPlanInput& s : plan_input.subtasks) {
@@ -670,7 +671,8 @@ TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& in
             break;
           }
           q = *sol;
-          keys.push_back({q, &s, t == 0, which == 0 ? s.grasp_frame : s.ungrasp_frame});
+          static constexpr const char* kKeyName[2][2] = {{"grasp", "approach start"}, {"release", "depart start"}};
+          keys.push_back({q, &s, t == 0, which == 0 ? s.grasp_frame : s.ungrasp_frame, kKeyName[which][t]});
           for (int j = 0; j < q.size(); ++j) {
             margin = std::min(margin, std::min(q[j] - lower[j], lower[j] + range[j] - q[j]) / range[j]);
           }
@@ -696,7 +698,7 @@ TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& in
         worst = c;
         char mm[32];
         std::snprintf(mm, sizeof mm, "%.1f", c * 1000.0);
-        worst_what = "at the " + std::string(k.holding ? "grasp" : "approach start") + " of subtask " +
+        worst_what = "at the " + std::string(k.what) + " of subtask " +
                      std::to_string(k.subtask->subtask) + " (frame " + std::to_string(k.frame) + "), " + what + ": " +
                      mm + " mm";
       }

@@ -119,6 +119,9 @@ TEST_F(Chapter8Test, BothGraspsMapOntoEveryBundledHandAndTheGripperPlansTheTask)
       EXPECT_FALSE(t.plan.reason.empty()) << hand;
       EXPECT_EQ(t.plan.reason.find('\n'), std::string::npos) << hand;
       EXPECT_TRUE(t.plan.points.empty()) << hand;
+      // The key pose named by what it is: frame 46 is the peg's release; the hand meets the table
+      // once it has opened there and backs off (was misnamed "the approach start").
+      EXPECT_THAT(t.plan.reason, ::testing::HasSubstr("at the depart start of subtask 2 (frame 46), hand link")) << hand;
     }
   }
 }
