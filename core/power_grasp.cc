@@ -70,15 +70,7 @@ class Planner {
   // The link's clearance above the support plane (m; +inf without one).
   double SupportGap(int link) const {
     if (!object_.support_z) return kInf;
-    double gap = kInf;
-    const LinkCollisionShapes& s = posed_.links[static_cast<std::size_t>(link)];
-    for (const FingerSegment& seg : s.segments) {
-      gap = std::min({gap, seg.p_A.z() - seg.radius_a - *object_.support_z, seg.p_B.z() - seg.radius_b - *object_.support_z});
-    }
-    for (const ConvexPolyhedron& poly : s.polyhedra) {
-      for (const Eigen::Vector3d& v : poly.vertices) gap = std::min(gap, v.z() - *object_.support_z);
-    }
-    return gap;
+    return CalcLinkSupportGap(posed_.links[static_cast<std::size_t>(link)], *object_.support_z);
   }
   const std::string& LinkName(int link) const { return model_.links()[static_cast<std::size_t>(link)].name; }
   // The palm links plus the finger links no flexing joint moves (e.g. finger bases on spread

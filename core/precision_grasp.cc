@@ -555,6 +555,9 @@ class PrecisionOptimizer {
     }
     lower_ = hand.LowerLimits();
     upper_ = hand.UpperLimits();
+    // The hand fixed on the object: X_WB at a later object pose = X_WO' X_WO⁻¹ X_WB.
+    scene_.push_back({Eigen::Isometry3d::Identity(), &params.obstacles});
+    for (const PrecisionGraspParams::ObjectPose& o : params.also_X_WO) scene_.push_back({o.X_WO * X_WO.inverse(), &o.obstacles});
     ik_params_.max_iterations = params.ik_max_iterations;
     ik_params_.position_tolerance = params.ik_tolerance;
   }
@@ -702,6 +705,25 @@ class PrecisionOptimizer {
     return total;
   }
 
+  // How far the checked links come within support_clearance of the support or of an obstacle, or
+  // into them (m, ≥ 0), summed over the links and the object poses (the grasp's, also_X_WO's).
+  double SceneShortfall(const Eigen::Isometry3d& X_WB, const Eigen::VectorXd& q) const {
+    double total = 0.0;
+    const double margin = params_.support_clearance;
+    for (const ScenePose& at : scene_) {
+      if (!params_.support_z && at.obstacles->empty()) continue;
+      const PosedRobotHand posed = collision_.Pose(at.move * X_WB, q);
+      for (int link : checked_links_) {
+        const LinkCollisionShapes& shapes = posed.links[static_cast<std::size_t>(link)];
+        if (params_.support_z) total += std::max(0.0, margin - CalcLinkSupportGap(shapes, *params_.support_z));
+        for (const PrecisionGraspParams::Obstacle& o : *at.obstacles) {
+          total += std::max(0.0, margin - CalcLinkObjectProximity(shapes, *o.object, o.X_WO).distance);
+        }
+      }
+    }
+    return total;
+  }
+
   PoseEvaluation Evaluate(const double* x, const Eigen::VectorXd& q_warm, bool inner) const {
     PoseEvaluation e;
     e.X_WB = BaseOf(x);
@@ -716,6 +738,7 @@ class PrecisionOptimizer {
     double depth = 0.0;
     int link = -1;
     e.violation += Penetration(e.X_WB, e.q, &depth, &link);
+    e.violation += SceneShortfall(e.X_WB, e.q);
     if (e.violation == 0.0) {
       const PosedRobotHand posed = collision_.Pose(e.X_WB, e.q);
       if (!FindFingerCollisions(posed).empty()) e.violation += 1e-3;
@@ -745,6 +768,11 @@ class PrecisionOptimizer {
   std::vector<int> checked_links_;
   Eigen::VectorXd lower_;
   Eigen::VectorXd upper_;
+  struct ScenePose {
+    Eigen::Isometry3d move;  // X_WB there = move · X_WB at the grasp
+    const std::vector<PrecisionGraspParams::Obstacle>* obstacles;
+  };
+  std::vector<ScenePose> scene_;  // the grasp, then one per also_X_WO
   ChainIkParams ik_params_;
 };
 
@@ -943,7 +971,10 @@ PrecisionGraspResult CalcPrecisionGrasp(const RobotModel& hand, const Functional
       const PosedRobotHand posed = collision.Pose(grasp.X_WB, q);
       double clearance = std::numeric_limits<double>::infinity();
       for (int link : finger.links) {
-        clearance = std::min(clearance, CalcLinkObjectProximity(posed.links[static_cast<std::size_t>(link)], object, X_WO).distance);
+        const LinkCollisionShapes& shapes = posed.links[static_cast<std::size_t>(link)];
+        clearance = std::min(clearance, CalcLinkObjectProximity(shapes, object, X_WO).distance);
+        // The table counts as the object does (at the grasp; the search kept the others clear).
+        if (params.support_z) clearance = std::min(clearance, CalcLinkSupportGap(shapes, *params.support_z));
       }
       if (clearance > best_clearance + 1e-9) {
         best_clearance = clearance;
@@ -1002,6 +1033,28 @@ PrecisionGraspResult CalcPrecisionGrasp(const RobotModel& hand, const Functional
     const double allowed = tip ? params.tip_link_allowance : 0.0;
     if (reason.empty() && (depth > allowed || (!tip && prox.penetrating))) {
       reason = "link '" + hand.links()[link].name + "' penetrates the object (" + FormatMillimetres(depth) + ")";
+    }
+  }
+  // Clear of the scene at the grasp and at the object's other poses, the hand fixed on the object.
+  for (std::size_t k = 0; k <= params.also_X_WO.size() && reason.empty(); ++k) {
+    const bool grasp_pose = k == 0;
+    const std::vector<PrecisionGraspParams::Obstacle>& obstacles = grasp_pose ? params.obstacles : params.also_X_WO[k - 1].obstacles;
+    if (!params.support_z && obstacles.empty()) continue;
+    const Eigen::Isometry3d move = grasp_pose ? Eigen::Isometry3d::Identity() : params.also_X_WO[k - 1].X_WO * X_WO.inverse();
+    const std::string where = grasp_pose ? std::string("grasp") : params.also_X_WO[k - 1].name;
+    const PosedRobotHand at = collision.Pose(move * grasp.X_WB, grasp.q);
+    for (std::size_t link = 0; link < hand.links().size() && reason.empty(); ++link) {
+      const std::string& name = hand.links()[link].name;
+      const double gap = params.support_z ? CalcLinkSupportGap(at.links[link], *params.support_z) : 0.0;
+      if (params.support_z && gap < 0.0) {
+        reason = "link '" + name + "' is " + FormatMillimetres(-gap) + " under the table at the " + where;
+      }
+      for (const PrecisionGraspParams::Obstacle& o : obstacles) {
+        const LinkObjectProximity prox = CalcLinkObjectProximity(at.links[link], *o.object, o.X_WO);
+        if (reason.empty() && (prox.penetrating || prox.distance < 0.0)) {
+          reason = "link '" + name + "' meets object '" + o.name + "' at the " + where;
+        }
+      }
     }
   }
   if (reason.empty() && !hand.WithinLimits(grasp.q)) reason = "joint limits exceeded";

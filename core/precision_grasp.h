@@ -7,6 +7,7 @@
 // open are in docs/translator.md "Fingertip precision grasp (§7.8)". Units: m, rad; W the world
 // frame, O the object frame, P the hand's pivot frame, B the hand's base (root link).
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -104,6 +105,27 @@ struct PrecisionGraspParams {
   /// A contact finger's tip link may overlap the object by this much (its pad rests on the surface);
   /// any other link must not penetrate at all.
   double tip_link_allowance = 0.0005;
+
+  // --- the scene: the support (the table) and the other objects ---
+  /// Optional support plane z_W = support_z (the table top) and the scene's other objects: every
+  /// hand link stays clear of them at the grasp and, the hand fixed on the object, at each object
+  /// pose in also_X_WO (its release, where it may stand lower or inside another object). The
+  /// search keeps support_clearance (m) from them; the result is infeasible when a link is under
+  /// the support or inside an obstacle.
+  struct Obstacle {
+    const CollisionObject* object = nullptr;  ///< not owned; must outlive the call
+    Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+    std::string name;
+  };
+  struct ObjectPose {
+    Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+    std::string name;                 ///< for the reason, e.g. "release"
+    std::vector<Obstacle> obstacles;  ///< the other objects there
+  };
+  std::optional<double> support_z;
+  std::vector<Obstacle> obstacles;  ///< the other objects at the grasp
+  std::vector<ObjectPose> also_X_WO;
+  double support_clearance = 0.003;
 };
 
 /// Kang §7.8.2 steps 1–4 for one hand: where its contact fingers touch the object.

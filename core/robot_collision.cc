@@ -365,6 +365,17 @@ void RobotCollisionModel::UpdateShapes(PosedRobotHand* posed) const {
   }
 }
 
+double CalcLinkSupportGap(const LinkCollisionShapes& link, double support_z) {
+  double gap = std::numeric_limits<double>::infinity();
+  for (const FingerSegment& seg : link.segments) {
+    gap = std::min({gap, seg.p_A.z() - seg.radius_a - support_z, seg.p_B.z() - seg.radius_b - support_z});
+  }
+  for (const ConvexPolyhedron& poly : link.polyhedra) {
+    for (const Eigen::Vector3d& v : poly.vertices) gap = std::min(gap, v.z() - support_z);
+  }
+  return gap;
+}
+
 LinkObjectProximity CalcLinkObjectProximity(const LinkCollisionShapes& link, const CollisionObject& object,
                                             const Eigen::Isometry3d& X_WO,
                                             const std::vector<OrientedPoint>& points_W) {

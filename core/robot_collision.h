@@ -147,6 +147,10 @@ LinkObjectProximity CalcLinkObjectProximity(const LinkCollisionShapes& link_W, c
                                             const Eigen::Isometry3d& X_WO,
                                             const std::vector<OrientedPoint>& points_W = {});
 
+/// How far a posed link's lowest point is above the plane z_W = support_z (m; < 0: under it; +inf
+/// for a link without shapes): its segments' end spheres and its polyhedra's vertices.
+double CalcLinkSupportGap(const LinkCollisionShapes& link_W, double support_z);
+
 /// Kang §7.6 point inclusion: the object points (in W) whose signed distance to the link's shapes is
 /// at most `tolerance` (m), in index order.
 std::vector<IncludedPoint> FindIncludedPoints(const LinkCollisionShapes& link_W,

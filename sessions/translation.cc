@@ -477,8 +477,10 @@ TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& in
                                       std::to_string(sub.label.n_fingers), ExactText(table_z)}) {
         key.append(part).append("|");
       }
-      if (sub.grasp && sub.grasp->frame >= 0 && sub.grasp->frame < n) {
-        if (const Eigen::Isometry3d* X = FindObjectPose(demo.frames[static_cast<std::size_t>(sub.grasp->frame)], sub.object.id)) {
+      // ... and where it is released (the hand keeps above the table there too).
+      for (int frame : {sub.grasp ? sub.grasp->frame : -1, sub.ungrasp_frame}) {
+        if (frame < 0 || frame >= n) continue;
+        if (const Eigen::Isometry3d* X = FindObjectPose(demo.frames[static_cast<std::size_t>(frame)], sub.object.id)) {
           for (int r = 0; r < 3; ++r) {
             for (int c = 0; c < 4; ++c) key.append(",").append(ExactText(X->matrix()(r, c)));
           }
@@ -533,8 +535,26 @@ TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& in
           cue.X_HB = X_HB;
           st.grasp = CalcPowerGrasp(robot.hand_collision(), mapping, object, cue, params.power);
         } else {
+          // The hand keeps above the table where it grasps and, holding the object, where it lets
+          // go (docs/translator.md "Precision grasps and the table").
+          PrecisionGraspParams precision = params.precision;
+          if (std::isfinite(table_z)) precision.support_z = table_z;
+          const auto others_at = [&](int frame) {
+            std::vector<PrecisionGraspParams::Obstacle> others;
+            for (std::size_t i = 0; i < inputs.objects.size(); ++i) {
+              if (i == object_index || inputs.collision[i] == nullptr) continue;
+              if (const Eigen::Isometry3d* X = FindObjectPose(demo.frames[static_cast<std::size_t>(frame)], inputs.objects[i].id)) {
+                others.push_back({inputs.collision[i].get(), *X, inputs.objects[i].id});
+              }
+            }
+            return others;
+          };
+          precision.obstacles = others_at(rec.frame);
+          if (const Eigen::Isometry3d* X_WO_u = FindObjectPose(demo.frames[static_cast<std::size_t>(sub.ungrasp_frame)], sub.object.id)) {
+            precision.also_X_WO.push_back({*X_WO_u, "release", others_at(sub.ungrasp_frame)});
+          }
           st.grasp = CalcPrecisionGrasp(robot.hand(), mapping, rec.contacts, *obj.collision, obj.points_O, *X_WO,
-                                        obj.p_O_centre, params.precision)
+                                        obj.p_O_centre, precision)
                          .grasp;
         }
       }

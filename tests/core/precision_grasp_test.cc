@@ -1,6 +1,7 @@
 #include "core/precision_grasp.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -9,6 +10,7 @@
 #include "core/error.h"
 #include "tests/core/contact_support.h"
 #include "core/primitive_shapes.h"
+#include "core/robot_collision.h"
 
 namespace pbd {
 namespace {
@@ -496,6 +498,55 @@ TEST(PrecisionGraspTest, ModelWithoutHandThrows) {
         }
       },
       InputError);
+}
+
+
+// The scene (docs/translator.md "Precision grasps and the scene"): a table under the object leaves
+// the grasp feasible and clear of it; an object pose at the release that puts the fingers under
+// the table, or a wall where the hand would be, makes the grasp infeasible with the reason.
+TEST(PrecisionGraspTest, TheHandKeepsClearOfTheTableAndTheOtherObjects) {
+  const RobotModel hand = MakePrecisionTestHand(false);
+  const Scene scene = MakeScene(MakeBox(0.04, 0.04, 0.08));
+  const Eigen::Vector3d centre(0, 0, 0.04);
+  const PrecisionGraspResult free = CalcPrecisionGrasp(hand, ThumbAndTwoFingers(), HumanPinch(scene, 0.02), scene.object,
+                                                       scene.points, scene.X_WO, centre);
+  ASSERT_TRUE(free.grasp.feasible) << free.grasp.reason;
+  const RobotCollisionModel collision = RobotCollisionModel::Make(hand);
+  const auto lowest = [&](const MappedGrasp& g, const Eigen::Isometry3d& move) {
+    double z = std::numeric_limits<double>::infinity();
+    for (const LinkCollisionShapes& link : collision.Pose(move * g.X_WB, g.q).links) z = std::min(z, CalcLinkSupportGap(link, 0.0));
+    return z;
+  };
+  // A table at the box's base (5 cm): the grasp, 4 cm up the box, stands clear of it.
+  PrecisionGraspParams table;
+  table.support_z = 0.05;
+  const PrecisionGraspResult on_table = CalcPrecisionGrasp(hand, ThumbAndTwoFingers(), HumanPinch(scene, 0.02), scene.object,
+                                                           scene.points, scene.X_WO, centre, table);
+  ExpectValidGrasp(hand, scene, on_table);
+  EXPECT_GE(lowest(on_table.grasp, Eigen::Isometry3d::Identity()), *table.support_z + table.support_clearance);
+
+  // Released 5 cm lower (the box's base 5 cm under its start): the tips would be under a table at
+  // the start's base.
+  PrecisionGraspParams sunk;
+  sunk.support_z = 0.05;
+  Eigen::Isometry3d X_WO_low = scene.X_WO;
+  X_WO_low.translation().z() -= 0.05;
+  sunk.also_X_WO.push_back({X_WO_low, "release", {}});
+  const PrecisionGraspResult under = CalcPrecisionGrasp(hand, ThumbAndTwoFingers(), HumanPinch(scene, 0.02), scene.object,
+                                                        scene.points, scene.X_WO, centre, sunk);
+  EXPECT_FALSE(under.grasp.feasible);
+  EXPECT_THAT(under.grasp.reason, ::testing::HasSubstr("under the table at the release"));
+
+  // A wall filling the space above the box at the release: every hand pose meets it.
+  const CollisionObject wall = CollisionObject::Make(MakeBox(0.3, 0.3, 0.1), "wall");
+  Eigen::Isometry3d X_W_wall = Eigen::Isometry3d::Identity();
+  X_W_wall.translation() = scene.X_WO * Eigen::Vector3d(0, 0, 0.081);
+  PrecisionGraspParams walled;
+  walled.also_X_WO.push_back({scene.X_WO, "release", {{&wall, X_W_wall, "wall"}}});
+  const PrecisionGraspResult blocked = CalcPrecisionGrasp(hand, ThumbAndTwoFingers(), HumanPinch(scene, 0.02), scene.object,
+                                                          scene.points, scene.X_WO, centre, walled);
+  EXPECT_FALSE(blocked.grasp.feasible);
+  EXPECT_THAT(blocked.grasp.reason, ::testing::HasSubstr("meets object 'wall' at the release"));
 }
 
 }  // namespace

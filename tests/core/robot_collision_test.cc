@@ -4,6 +4,7 @@
 #include "core/robot_collision.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -41,6 +42,20 @@ TEST(RobotCollisionTest, FrustumDistanceByHand) {
   // A sphere (zero length).
   const FingerSegment ball = Seg(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 2, 3), 0.01, 0.01);
   EXPECT_NEAR(CalcSegmentSignedDistance(ball, Eigen::Vector3d(1, 2, 3.05)), 0.04, 1e-15);
+}
+
+// The link's lowest point above a support plane: the lower end sphere of a tilted frustum, or a
+// polyhedron's lowest vertex, whichever is lower.
+TEST(RobotCollisionTest, SupportGapIsTheLowestPointAboveThePlane) {
+  LinkCollisionShapes link;
+  EXPECT_EQ(CalcLinkSupportGap(link, 0.0), std::numeric_limits<double>::infinity());
+  link.segments.push_back({Eigen::Vector3d(0, 0, 0.10), Eigen::Vector3d(0.05, 0, 0.20), 0.012, 0.008});
+  EXPECT_NEAR(CalcLinkSupportGap(link, 0.05), 0.10 - 0.012 - 0.05, 1e-12);
+  ConvexPolyhedron poly;
+  poly.vertices = {Eigen::Vector3d(0, 0, 0.09), Eigen::Vector3d(0.01, 0, 0.07), Eigen::Vector3d(0, 0.01, 0.08)};
+  link.polyhedra.push_back(poly);
+  EXPECT_NEAR(CalcLinkSupportGap(link, 0.05), 0.02, 1e-12);
+  EXPECT_NEAR(CalcLinkSupportGap(link, 0.08), -0.01, 1e-12);  // under it
 }
 
 TEST(RobotCollisionTest, FrustumDistanceMatchesUnionOfBalls) {

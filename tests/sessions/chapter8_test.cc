@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "core/grasp_taxonomy.h"
+#include "core/robot_collision.h"
 #include "core/virtual_finger.h"
 #include "sessions/translation.h"
 #include "sessions/workflow.h"
@@ -85,9 +86,7 @@ TEST_F(Chapter8Test, BothGraspsMapOntoEveryBundledHandAndTheGripperPlansTheTask)
   for (const char* hand : {"parallel_jaw_gripper", "utah_mit_hand", "salisbury_hand"}) {
     RobotSystemOptions options;
     options.hand = hand;
-    // The larger hands plan from the gripper's base (one attempt: their plans fail, docs/translator.md
-    // "Status" — at the peg's release, low in the receptacle, the hand meets the table from every
-    // base the search tries, which `pbd plan` reports; searching all 324 here would only repeat it).
+    // The larger hands plan from the gripper's base (one attempt: docs/translator.md "Status").
     if (gripper_base) {
       options.X_WA = gripper_base;
       options.mount = "wrist";
@@ -95,16 +94,29 @@ TEST_F(Chapter8Test, BothGraspsMapOntoEveryBundledHandAndTheGripperPlansTheTask)
     const std::unique_ptr<RobotSystem> robot = RobotSystem::Load(options);
     const TaskTranslation t = TranslateSession(session_, *robot);
     ASSERT_EQ(t.subtasks.size(), 2u) << hand;
+    const bool gripper = std::string(hand) == "parallel_jaw_gripper";
     for (const SubtaskTranslation& st : t.subtasks) {
       // Precision labels: Kang §7.8's fingertip precision grasp, every contact on the surface.
       EXPECT_EQ(st.grasp.kind, RobotGraspKind::kPrecision) << hand << " subtask " << st.subtask;
+      if (!gripper && st.subtask == 2) {
+        // The larger hands cannot hold the peg where the human did and let go of it in the
+        // receptacle: their fingers, 1.4 times a human's, would reach into it at the release
+        // (the mapping keeps the hand clear of the table and the other objects at the grasp and
+        // at the release; docs/translator.md "Precision grasps and the scene").
+        EXPECT_FALSE(st.grasp.feasible) << hand;
+        EXPECT_THAT(st.grasp.reason, ::testing::HasSubstr("meets object 'receptacle' at the release")) << hand;
+        continue;
+      }
       ASSERT_TRUE(st.grasp.feasible) << hand << " subtask " << st.subtask << ": " << st.grasp.reason;
       EXPECT_TRUE(robot->hand().WithinLimits(st.grasp.q)) << hand;
       EXPECT_LE(st.grasp.max_penetration, 0.0005) << hand;
       for (const RobotContact& c : st.grasp.contacts) EXPECT_LE(std::abs(c.gap), 0.002) << hand;
       EXPECT_GT(st.grasp.quality.epsilon, 0.0) << hand << " subtask " << st.subtask;
+      // Above the table at the grasp (z_W = 0 here), by the search's 3 mm margin.
+      const PosedRobotHand posed = robot->hand_collision().Pose(st.grasp.X_WB, st.grasp.q);
+      for (const LinkCollisionShapes& link : posed.links) EXPECT_GE(CalcLinkSupportGap(link, 0.0), 0.0) << hand;
     }
-    if (std::string(hand) == "parallel_jaw_gripper") {
+    if (gripper) {
       // The whole 2-task plan (Kang §7.5) for the gripper on the PUMA, placed automatically.
       ASSERT_TRUE(t.plan.feasible) << t.plan.reason;
       EXPECT_TRUE(t.arm_placed_automatically);
@@ -116,12 +128,9 @@ TEST_F(Chapter8Test, BothGraspsMapOntoEveryBundledHandAndTheGripperPlansTheTask)
     } else {
       // An infeasible plan that says why in one line, never a partial one.
       EXPECT_FALSE(t.plan.feasible) << hand;
-      EXPECT_FALSE(t.plan.reason.empty()) << hand;
+      EXPECT_THAT(t.plan.reason, ::testing::HasSubstr("subtask 2: grasp mapping infeasible")) << hand;
       EXPECT_EQ(t.plan.reason.find('\n'), std::string::npos) << hand;
       EXPECT_TRUE(t.plan.points.empty()) << hand;
-      // The key pose named by what it is: frame 46 is the peg's release; the hand meets the table
-      // once it has opened there and backs off (was misnamed "the approach start").
-      EXPECT_THAT(t.plan.reason, ::testing::HasSubstr("at the depart start of subtask 2 (frame 46), hand link")) << hand;
     }
   }
 }
