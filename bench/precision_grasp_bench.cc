@@ -97,10 +97,10 @@ Case PegCase() {
               Sample(mesh), X, Eigen::Vector3d(0, 0, 0.045)};
 }
 
-void Run(benchmark::State& state, const Case& c) {
+void Run(benchmark::State& state, const Case& c, const pbd::PrecisionGraspParams& params = {}) {
   pbd::PrecisionGraspResult r;
   for (auto _ : state) {
-    r = pbd::CalcPrecisionGrasp(c.hand, c.mapping, c.human, c.object, c.points, c.X_WO, c.p_O_centre);
+    r = pbd::CalcPrecisionGrasp(c.hand, c.mapping, c.human, c.object, c.points, c.X_WO, c.p_O_centre, params);
     benchmark::DoNotOptimize(r);
   }
   state.counters["feasible"] = r.grasp.feasible ? 1 : 0;
@@ -121,6 +121,24 @@ void BM_PrecisionGraspSalisburyBlock(benchmark::State& state) {
   Run(state, c);
 }
 BENCHMARK(BM_PrecisionGraspSalisburyBlock)->Unit(benchmark::kMillisecond);
+
+// The same block with the scene the translator passes (docs/translator.md "Precision grasps and
+// the scene"): the table at the block's base, and a release 10 cm along x_W with another block
+// standing 2 cm beside it there.
+void BM_PrecisionGraspUtahMitBlockInAScene(benchmark::State& state) {
+  static const Case c = BlockCase("utah_mit_hand.robot.json");
+  static const pbd::CollisionObject other = pbd::CollisionObject::Make(pbd::MakeBox(0.06, 0.03, 0.06), "other block");
+  pbd::PrecisionGraspParams params;
+  params.support_z = c.X_WO.translation().z();
+  Eigen::Isometry3d X_release = c.X_WO;
+  X_release.translation().x() += 0.10;
+  Eigen::Isometry3d X_other = X_release;
+  X_other.translation() += X_release.linear() * Eigen::Vector3d(0.08, 0, 0);
+  params.obstacles = {{&other, X_other, "other block"}};
+  params.also_X_WO = {{X_release, "release", {{&other, X_other, "other block"}}}};
+  Run(state, c, params);
+}
+BENCHMARK(BM_PrecisionGraspUtahMitBlockInAScene)->Unit(benchmark::kMillisecond);
 
 void BM_PrecisionGraspUtahMitPeg(benchmark::State& state) {
   static const Case c = PegCase();
