@@ -75,6 +75,12 @@ ImageCompareResult CheckSnapshot(const Image& actual, const std::filesystem::pat
                                  const std::filesystem::path& failure_dir, const ImageCompareOptions& options,
                                  bool update) {
   if (update) {
+    // A golden that still matches within the tolerance is kept: refreshing the goldens after a
+    // change rewrites only the images it changed.
+    if (std::filesystem::is_regular_file(golden)) {
+      ImageCompareResult same = CompareImages(actual, LoadImageFile(golden), options);
+      if (same.matches) return same;
+    }
     SaveImagePng(actual, golden);
     ImageCompareResult r;
     r.matches = true;

@@ -36,7 +36,8 @@ ImageCompareResult CompareImages(const Image& actual, const Image& expected, con
 Image MakeDiffImage(const Image& actual, const Image& expected, int channel_tolerance);
 
 /// Compares `actual` with the golden PNG at `golden`. With `update`, writes `actual` as the new
-/// golden and reports a match with `updated` set. Otherwise, when the golden is missing or the
+/// golden and reports a match with `updated` set, unless the golden exists and still matches
+/// within the tolerance (then it is kept and the match reported, `updated` false). Otherwise, when the golden is missing or the
 /// images differ, writes `<failure_dir>/<golden stem>_actual.png` and (same size only)
 /// `<golden stem>_diff.png` and reports them. Throws InputError when a file cannot be written or the
 /// golden cannot be decoded.

@@ -70,6 +70,14 @@ TEST(ImageCompareTest, SnapshotWritesActualAndDiffOnFailureAndUpdates) {
   EXPECT_TRUE(u.updated);
   EXPECT_TRUE(CheckSnapshot(actual, dir / "golden" / "view.png", dir / "fail2", {}, false).matches);
 
+  // Refreshing with an image within the tolerance keeps the golden as it is.
+  Image close = actual;
+  close.at(5, 5)[1] = static_cast<std::uint8_t>(close.at(5, 5)[1] + 3);
+  const ImageCompareResult kept = CheckSnapshot(close, dir / "golden" / "view.png", dir / "fail2", {}, true);
+  EXPECT_TRUE(kept.matches);
+  EXPECT_FALSE(kept.updated);
+  EXPECT_EQ(LoadImageFile(dir / "golden" / "view.png").rgb, actual.rgb);
+
   const ImageCompareResult missing = CheckSnapshot(actual, dir / "golden" / "none.png", dir / "fail3", {}, false);
   EXPECT_FALSE(missing.matches);
   EXPECT_THAT(missing.message, ::testing::HasSubstr("is missing"));
