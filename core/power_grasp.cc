@@ -525,6 +525,16 @@ MappedGrasp Planner::Finish(MappedGrasp grasp) {
     grasp.reason = "link '" + LinkName(deepest) + "' penetrates the object by " + FormatMillimetres(max_pen);
     return grasp;
   }
+  // The table: the approach and adjustment do not know it (only the wrapping stops at it), so a
+  // link the approach left under it makes the grasp infeasible.
+  for (int l : shaped_links_) {
+    const double gap = SupportGap(l);
+    if (gap < -params_.penetration_tolerance) {
+      grasp.feasible = false;
+      grasp.reason = "link '" + LinkName(l) + "' is " + FormatMillimetres(-gap) + " under the table";
+      return grasp;
+    }
+  }
   if (!model_.WithinLimits(q_)) {
     grasp.feasible = false;
     grasp.reason = "joint limits violated";

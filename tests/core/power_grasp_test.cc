@@ -8,9 +8,11 @@
 
 #include <cmath>
 #include <memory>
+#include <limits>
 #include <set>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -281,6 +283,27 @@ TEST_F(PowerGraspTest, CylindricalPowerGraspThreeFingerHand) {
   // The palm ends under the cylinder, its normal turned towards the axis by at most the start's
   // lateral offset (4 mm at 33 mm: 6.9°).
   EXPECT_GT(PivotZ(*hand_, g).z(), std::cos(std::atan(0.004 / 0.033)));
+}
+
+// The approach and adjustment do not know the table, so a grasp that leaves a link under it is
+// infeasible with the reason; a table 1 cm under every link leaves it feasible, the hand where it was.
+TEST_F(PowerGraspTest, ALinkUnderTheTableMakesTheGraspInfeasible) {
+  const FunctionalMapping mapping = MapVirtualFingers(*hand_->hand(), PowerConfig());
+  const PowerGraspCue cue = MakeCue(0, DegToRad(15), 0.015);
+  const MappedGrasp free = CalcPowerGrasp(*hand_cm_, mapping, cylinder_->object, cue);
+  ASSERT_TRUE(free.feasible) << free.reason;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const LinkCollisionShapes& l : hand_cm_->Pose(free.X_WB, free.q).links) lowest = std::min(lowest, CalcLinkSupportGap(l, 0.0));
+  PowerGraspObject on_table = cylinder_->object;
+  on_table.support_z = lowest - 0.01;
+  const MappedGrasp same = CalcPowerGrasp(*hand_cm_, mapping, on_table, cue);
+  EXPECT_TRUE(same.feasible) << same.reason;
+  EXPECT_TRUE(same.X_WB.isApprox(free.X_WB, 1e-12));  // the wrapping's steps differ, not the hand pose
+  PowerGraspObject cut = cylinder_->object;
+  cut.support_z = lowest + 0.01;
+  const MappedGrasp under = CalcPowerGrasp(*hand_cm_, mapping, cut, cue);
+  EXPECT_FALSE(under.feasible);
+  EXPECT_THAT(under.reason, ::testing::HasSubstr("under the table"));
 }
 
 TEST_F(PowerGraspTest, CylindricalPowerGraspGripper) {
