@@ -31,6 +31,9 @@ Eigen::Isometry3d Translate(const Eigen::Isometry3d& X, const Eigen::Vector3d& t
 }
 
 // State of the planner shared by the phases.
+// A finger stopped by the table this far from the object (m) did not reach it.
+constexpr double kTableBlockedDistance = 0.01;
+
 class Planner {
  public:
   Planner(const RobotCollisionModel& cm, const FunctionalMapping& mapping, const PowerGraspObject& object,
@@ -57,6 +60,9 @@ class Planner {
   }
 
   MappedGrasp Run(const PowerGraspCue& cue);
+  /// Fingers whose wrapping the table stopped while they were still farther than
+  /// kTableBlockedDistance from the object (the last Run).
+  int table_blocked_fingers() const { return table_blocked_fingers_; }
 
  private:
   void PoseHand() { posed_ = cm_.Pose(X_WB_, q_); }
@@ -126,6 +132,7 @@ class Planner {
   std::vector<int> closing_;
   PosedRobotHand posed_;
   int iterations_ = 0;
+  int table_blocked_fingers_ = 0;
 };
 
 bool Planner::Repulse(std::string* blocker) {
@@ -325,8 +332,10 @@ void Planner::Wrap() {
   std::sort(fingers.begin(), fingers.end());
   fingers.erase(std::unique(fingers.begin(), fingers.end()), fingers.end());
   const Eigen::VectorXd lower = model_.LowerLimits(), upper = model_.UpperLimits();
+  table_blocked_fingers_ = 0;
   for (int f : fingers) {
     const RobotFinger& finger = hand_.fingers[static_cast<std::size_t>(f)];
+    bool table_blocked = false;
     for (int pos : finger.positions) {
       const int sign = closing_[static_cast<std::size_t>(pos)];
       if (sign == 0) continue;
@@ -358,13 +367,19 @@ void Planner::Wrap() {
       for (int it = 0; it < params_.max_wrap_steps_per_joint; ++it) {
         const double remaining = std::abs(limit - q_[pos]);
         if (remaining <= 1e-12) break;
-        double min_gap = kInf, own_gap = kInf;
+        double min_gap = kInf, own_gap = kInf, object_gap = kInf, table_gap = kInf;
         for (int l : moved) {
-          const double g = std::min(Proximity(l).distance, SupportGap(l));
+          const double to_object = Proximity(l).distance, to_table = SupportGap(l);
+          const double g = std::min(to_object, to_table);
           min_gap = std::min(min_gap, g);
+          object_gap = std::min(object_gap, to_object);
+          table_gap = std::min(table_gap, to_table);
           if (l == own_link) own_gap = g;
         }
-        if (own_gap <= params_.touch_gap || min_gap <= params_.touch_gap) break;  // touched
+        if (own_gap <= params_.touch_gap || min_gap <= params_.touch_gap) {  // touched
+          table_blocked = table_blocked || (table_gap <= params_.touch_gap && object_gap > kTableBlockedDistance);
+          break;
+        }
         // Lever: the largest distance of the moved shapes from the joint axis (revolute).
         const Eigen::Isometry3d X_WJ = posed_.X_WL[static_cast<std::size_t>(J.parent_link)] * J.X_PJ;
         const Eigen::Vector3d o = X_WJ.translation(), a = X_WJ.linear() * J.axis_J;
@@ -401,6 +416,7 @@ void Planner::Wrap() {
         }
       }
     }
+    if (table_blocked) ++table_blocked_fingers_;
   }
 }
 
@@ -657,7 +673,36 @@ MappedGrasp CalcPowerGrasp(const RobotCollisionModel& collision_model, const Fun
                        std::to_string(value));
   PBD_DEMAND(collision_model.model().hand().has_value());
   Planner planner(collision_model, mapping, object, params);
-  return planner.Run(cue);
+  MappedGrasp grasp = planner.Run(cue);
+  // Our addition (docs/translator.md "The power grasp and the table"): §7.7.2 turns the palm's
+  // normal to the approach, and an approach that came down towards the table can leave a link
+  // under it or fingers that meet it before the object. Then the alignment is tried again with
+  // the approach's downward part halved, and level; the feasible grasp with the fewest such
+  // fingers serves (ties: the larger ε), the first one if none is feasible.
+  const Eigen::Vector3d v = cue.X_WH_grasp.translation() - cue.X_WH_before.translation();
+  int best_blocked = planner.table_blocked_fingers();
+  const bool table_trouble = best_blocked > 0 || (!grasp.feasible && grasp.reason.find("under the table") != std::string::npos);
+  if (!table_trouble || !object.support_z || !(v.z() < 0.0)) return grasp;
+  for (double keep : {0.5, 0.0}) {
+    Eigen::Vector3d v2 = v;
+    v2.z() *= keep;
+    if (v2.norm() < 1e-9) continue;
+    PowerGraspCue levelled = cue;
+    levelled.X_WH_before.translation() = cue.X_WH_grasp.translation() - v2;
+    Planner retry(collision_model, mapping, object, params);
+    MappedGrasp g = retry.Run(levelled);
+    const int blocked = retry.table_blocked_fingers();
+    const bool better = !grasp.feasible || blocked < best_blocked ||
+                        (blocked == best_blocked && g.quality.epsilon > grasp.quality.epsilon);
+    if (g.feasible && better) {
+      g.functional.notes.push_back("palm aligned with the approach's downward part " +
+                                   std::string(keep > 0 ? "halved" : "removed") +
+                                   " (the table was in the fingers' way)");
+      grasp = std::move(g);
+      best_blocked = blocked;
+    }
+  }
+  return grasp;
 }
 
 }  // namespace pbd

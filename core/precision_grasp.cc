@@ -716,7 +716,28 @@ class PrecisionOptimizer {
       for (int link : checked_links_) {
         const LinkCollisionShapes& shapes = posed.links[static_cast<std::size_t>(link)];
         if (params_.support_z) total += std::max(0.0, margin - CalcLinkSupportGap(shapes, *params_.support_z));
+        if (at.obstacles->empty() || (shapes.segments.empty() && shapes.polyhedra.empty())) continue;
+        // The link's bounding sphere (W): an obstacle whose box it stays margin clear of is skipped.
+        Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+        double r = 0.0;
+        for (const FingerSegment& seg : shapes.segments) {
+          lo = lo.cwiseMin(seg.p_A).cwiseMin(seg.p_B);
+          hi = hi.cwiseMax(seg.p_A).cwiseMax(seg.p_B);
+          r = std::max({r, seg.radius_a, seg.radius_b});
+        }
+        for (const ConvexPolyhedron& poly : shapes.polyhedra) {
+          for (const Eigen::Vector3d& v : poly.vertices) {
+            lo = lo.cwiseMin(v);
+            hi = hi.cwiseMax(v);
+          }
+        }
+        const Eigen::Vector3d centre = 0.5 * (lo + hi);
+        const double radius = 0.5 * (hi - lo).norm() + r;
         for (const PrecisionGraspParams::Obstacle& o : *at.obstacles) {
+          const MeshBounds& b = o.object->bounds();
+          const Eigen::Vector3d c_O = o.X_WO.inverse() * centre;
+          const double box_gap = (b.min - c_O).cwiseMax(c_O - b.max).cwiseMax(0.0).norm();
+          if (box_gap - radius > margin) continue;
           total += std::max(0.0, margin - CalcLinkObjectProximity(shapes, *o.object, o.X_WO).distance);
         }
       }

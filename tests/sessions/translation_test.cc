@@ -113,6 +113,28 @@ class TranslationTest : public ::testing::Test {
   std::filesystem::path dir_, session_;
 };
 
+// docs/translator.md "The power grasp and the table": the human's reach came down onto the
+// cylinder; with the palm turned to that approach (§7.7.2) the Salisbury hand's left finger ended
+// 21.9 mm under the table. Aligned level instead, it wraps the cylinder clear of the table and the
+// whole pick-and-place plans.
+TEST_F(TranslationTest, ThePowerGraspLevelsItsPalmWhenTheTableIsInTheFingersWay) {
+  Analyze(true);
+  RobotSystemOptions options;
+  options.hand = "salisbury_hand";
+  const std::unique_ptr<RobotSystem> robot = RobotSystem::Load(options);
+  const TaskTranslation t = TranslateSession(session_, *robot);
+  ASSERT_EQ(t.subtasks.size(), 1u);
+  const MappedGrasp& g = t.subtasks[0].grasp;
+  ASSERT_TRUE(g.feasible) << g.reason;
+  EXPECT_EQ(g.kind, RobotGraspKind::kPower);
+  EXPECT_THAT(g.functional.notes, ::testing::Contains(HasSubstr("the approach's downward part removed")));
+  EXPECT_GT(g.quality.epsilon, 0.1);
+  for (const LinkCollisionShapes& link : robot->hand_collision().Pose(g.X_WB, g.q).links) {
+    EXPECT_GE(CalcLinkSupportGap(link, 0.0), -1e-5);  // the table at z_W = 0
+  }
+  EXPECT_TRUE(t.plan.feasible) << t.plan.reason;
+}
+
 TEST_F(TranslationTest, CylinderPowerGraspMapsOntoTheUtahMitHandAndEmits) {
   RobotTarget utah;
   utah.hand = "utah_mit_hand";
