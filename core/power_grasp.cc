@@ -63,6 +63,8 @@ class Planner {
   /// Fingers whose wrapping the table stopped while they were still farther than
   /// kTableBlockedDistance from the object (the last Run).
   int table_blocked_fingers() const { return table_blocked_fingers_; }
+  /// The last Run's grasp ended with a link under the table.
+  bool under_table() const { return under_table_; }
 
  private:
   void PoseHand() { posed_ = cm_.Pose(X_WB_, q_); }
@@ -133,6 +135,7 @@ class Planner {
   PosedRobotHand posed_;
   int iterations_ = 0;
   int table_blocked_fingers_ = 0;
+  bool under_table_ = false;
 };
 
 bool Planner::Repulse(std::string* blocker) {
@@ -548,6 +551,7 @@ MappedGrasp Planner::Finish(MappedGrasp grasp) {
     if (gap < -params_.penetration_tolerance) {
       grasp.feasible = false;
       grasp.reason = "link '" + LinkName(l) + "' is " + FormatMillimetres(-gap) + " under the table";
+      under_table_ = true;
       return grasp;
     }
   }
@@ -580,6 +584,7 @@ MappedGrasp Planner::Run(const PowerGraspCue& cue) {
   MappedGrasp grasp;
   grasp.kind = RobotGraspKind::kPower;
   grasp.functional = mapping_;
+  under_table_ = false;
   q_ = CalcExtendedPosture(model_, &closing_);
   FindPalmLikeLinks();
   X_WB_ = cue.X_WH_grasp * cue.X_HB;  // Kang §7.5: fixed pose relative to the human hand
@@ -681,7 +686,7 @@ MappedGrasp CalcPowerGrasp(const RobotCollisionModel& collision_model, const Fun
   // fingers serves (ties: the larger ε), the first one if none is feasible.
   const Eigen::Vector3d v = cue.X_WH_grasp.translation() - cue.X_WH_before.translation();
   int best_blocked = planner.table_blocked_fingers();
-  const bool table_trouble = best_blocked > 0 || (!grasp.feasible && grasp.reason.find("under the table") != std::string::npos);
+  const bool table_trouble = best_blocked > 0 || planner.under_table();
   if (!table_trouble || !object.support_z || !(v.z() < 0.0)) return grasp;
   for (double keep : {0.5, 0.0}) {
     Eigen::Vector3d v2 = v;
