@@ -30,10 +30,10 @@ Eigen::Isometry3d Translate(const Eigen::Isometry3d& X, const Eigen::Vector3d& t
   return Y;
 }
 
-// State of the planner shared by the phases.
 // A finger stopped by the table this far from the object (m) did not reach it.
 constexpr double kTableBlockedDistance = 0.01;
 
+// State of the planner shared by the phases.
 class Planner {
  public:
   Planner(const RobotCollisionModel& cm, const FunctionalMapping& mapping, const PowerGraspObject& object,

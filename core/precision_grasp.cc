@@ -530,6 +530,20 @@ struct PoseEvaluation {
   double objective = 0.0;          // minimised: −C when feasible, 1 + 1000·violation otherwise
 };
 
+// The object poses at which the hand must clear the scene: the grasp, then params.also_X_WO's,
+// the hand fixed on the object (X_WB there = X_WO' X_WO⁻¹ X_WB).
+struct ScenePose {
+  Eigen::Isometry3d move;  // X_WB there = move · X_WB at the grasp
+  const std::vector<PrecisionGraspParams::Obstacle>* obstacles;
+  std::string where;  // for the reason
+};
+
+std::vector<ScenePose> MakeScenePoses(const PrecisionGraspParams& params, const Eigen::Isometry3d& X_WO) {
+  std::vector<ScenePose> poses{{Eigen::Isometry3d::Identity(), &params.obstacles, "grasp"}};
+  for (const PrecisionGraspParams::ObjectPose& o : params.also_X_WO) poses.push_back({o.X_WO * X_WO.inverse(), &o.obstacles, o.name});
+  return poses;
+}
+
 class PrecisionOptimizer {
  public:
   PrecisionOptimizer(const RobotModel& hand, const RobotCollisionModel& collision, const CollisionObject& object,
@@ -555,9 +569,7 @@ class PrecisionOptimizer {
     }
     lower_ = hand.LowerLimits();
     upper_ = hand.UpperLimits();
-    // The hand fixed on the object: X_WB at a later object pose = X_WO' X_WO⁻¹ X_WB.
-    scene_.push_back({Eigen::Isometry3d::Identity(), &params.obstacles});
-    for (const PrecisionGraspParams::ObjectPose& o : params.also_X_WO) scene_.push_back({o.X_WO * X_WO.inverse(), &o.obstacles});
+    scene_ = MakeScenePoses(params, X_WO);
     ik_params_.max_iterations = params.ik_max_iterations;
     ik_params_.position_tolerance = params.ik_tolerance;
   }
@@ -789,10 +801,6 @@ class PrecisionOptimizer {
   std::vector<int> checked_links_;
   Eigen::VectorXd lower_;
   Eigen::VectorXd upper_;
-  struct ScenePose {
-    Eigen::Isometry3d move;  // X_WB there = move · X_WB at the grasp
-    const std::vector<PrecisionGraspParams::Obstacle>* obstacles;
-  };
   std::vector<ScenePose> scene_;  // the grasp, then one per also_X_WO
   ChainIkParams ik_params_;
 };
@@ -1057,23 +1065,18 @@ PrecisionGraspResult CalcPrecisionGrasp(const RobotModel& hand, const Functional
     }
   }
   // Clear of the scene at the grasp and at the object's other poses, the hand fixed on the object.
-  for (std::size_t k = 0; k <= params.also_X_WO.size() && reason.empty(); ++k) {
-    const bool grasp_pose = k == 0;
-    const std::vector<PrecisionGraspParams::Obstacle>& obstacles = grasp_pose ? params.obstacles : params.also_X_WO[k - 1].obstacles;
-    if (!params.support_z && obstacles.empty()) continue;
-    const Eigen::Isometry3d move = grasp_pose ? Eigen::Isometry3d::Identity() : params.also_X_WO[k - 1].X_WO * X_WO.inverse();
-    const std::string where = grasp_pose ? std::string("grasp") : params.also_X_WO[k - 1].name;
-    const PosedRobotHand at = collision.Pose(move * grasp.X_WB, grasp.q);
+  for (const ScenePose& scene : MakeScenePoses(params, X_WO)) {
+    if (!reason.empty()) break;
+    if (!params.support_z && scene.obstacles->empty()) continue;
+    const PosedRobotHand at = collision.Pose(scene.move * grasp.X_WB, grasp.q);
     for (std::size_t link = 0; link < hand.links().size() && reason.empty(); ++link) {
       const std::string& name = hand.links()[link].name;
       const double gap = params.support_z ? CalcLinkSupportGap(at.links[link], *params.support_z) : 0.0;
-      if (params.support_z && gap < 0.0) {
-        reason = "link '" + name + "' is " + FormatMillimetres(-gap) + " under the table at the " + where;
-      }
-      for (const PrecisionGraspParams::Obstacle& o : obstacles) {
+      if (gap < 0.0) reason = "link '" + name + "' is " + FormatMillimetres(-gap) + " under the table at the " + scene.where;
+      for (const PrecisionGraspParams::Obstacle& o : *scene.obstacles) {
         const LinkObjectProximity prox = CalcLinkObjectProximity(at.links[link], *o.object, o.X_WO);
         if (reason.empty() && (prox.penetrating || prox.distance < 0.0)) {
-          reason = "link '" + name + "' meets object '" + o.name + "' at the " + where;
+          reason = "link '" + name + "' meets object '" + o.name + "' at the " + scene.where;
         }
       }
     }

@@ -536,7 +536,7 @@ TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& in
           st.grasp = CalcPowerGrasp(robot.hand_collision(), mapping, object, cue, params.power);
         } else {
           // The hand keeps above the table where it grasps and, holding the object, where it lets
-          // go (docs/translator.md "Precision grasps and the table").
+          // go (docs/translator.md "Precision grasps and the scene").
           PrecisionGraspParams precision = params.precision;
           if (std::isfinite(table_z)) precision.support_z = table_z;
           const auto others_at = [&](int frame) {
