@@ -186,6 +186,7 @@ class FingertipSearch {
         trial.penalty += mm2(std::max(0.0, part.distance - params_.tolerance)) + mm2(std::max(0.0, 0.0005 - part.distance));
         continue;
       }
+      if (params_.allow_behind_tip && part.behind_tip && is_target_[static_cast<size_t>(part.finger - 1)]) continue;
       trial.penalty += mm2(std::max(0.0, wanted - part.distance));
       if (part.distance < trial.clearance) {
         trial.clearance = part.distance;

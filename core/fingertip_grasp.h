@@ -34,6 +34,11 @@ struct FingertipGraspParams {
   /// Grasp recognition's contact tolerance (m) and the margin every other part keeps beyond it.
   double tolerance = 0.01;
   double margin = 0.002;
+  /// A target digit's segment behind its tip (HandPartProximity::behind_tip: its nearest approach
+  /// the distal joint, the tip nearer), which grasp recognition does not count as a contact, may
+  /// come within the tolerance. Lets a tip touch a surface end-on: its middle phalanx then stands
+  /// about 1 cm off (core/hand_contacts.h).
+  bool allow_behind_tip = false;
   /// A digit reaches its point when its tip is within this of the target (m).
   double reach_tolerance = 0.0005;
   /// Optional support plane in O (the table): every part stays this far above it (m).

@@ -289,10 +289,11 @@ std::optional<SyntheticGrasp> MakeFingertipSyntheticGrasp(const HandModel& model
   }
   CoupleDipsToPips(&q_nominal);
   FingertipGraspParams params;
-  params.tip_clearance = 0.003;
+  params.tip_clearance = 0.0015;
   params.margin = 0.002;
+  params.allow_behind_tip = true;
   params.max_evaluations = 1000;
-  params.reach_tolerance = 0.0015;
+  params.reach_tolerance = 0.001;
   params.up_O = Eigen::Vector3d::UnitZ();
   const FingertipGrasp f = SolveFingertipGrasp(model, object, targets, q_nominal, params);
   if (!f.found) {

@@ -156,6 +156,7 @@ HandContacts CalcHandContacts(const HandModel& model, const HandJoints& q, const
     }
   }
   // The 15 segments: the object point nearest the capsule.
+  std::array<bool, kNumSegments> exact{};  // the distance is exact (not a bound) and p_WQ set
   for (int i = 0; i < kNumSegments; ++i) {
     const PosedSegment& s = pose.segments[i];
     HandPartProximity& part = out.parts[i + 1];
@@ -168,11 +169,26 @@ HandContacts CalcHandContacts(const HandModel& model, const HandJoints& q, const
       continue;
     }
     const SurfaceDistance d = object.CalcCapsuleDistance(a_O[i], b_O[i], s.radius);
+    exact[i] = true;
     part.distance = d.distance;
     part.penetrating = d.penetrating;
     part.p_WQ = X_WO * d.p_OQ;
     part.n_W = R_WO * d.n_O;
     p_OS[i + 1] = d.p_OS;
+  }
+
+  // The segment behind a fingertip (HandPartProximity::behind_tip): its nearest approach is its
+  // distal joint — the object point nearest it lies beyond the plane through that joint normal to
+  // its axis — and the distal segment is nearer. A touching fingertip end-on keeps its middle phalanx one distal
+  // length less one middle radius (about 1 cm, the tolerance itself) from the surface; wrapped
+  // round an object the segment's nearest approach lies along its length.
+  for (int i = 0; i < kNumSegments; ++i) {
+    if (pose.segments[i].index != 1) continue;
+    HandPartProximity& part = out.parts[i + 1];
+    const HandPartProximity& tip = out.parts[i + 2];
+    if (!exact[i] || !exact[i + 1] || part.penetrating || !(tip.distance < part.distance)) continue;
+    const Eigen::Vector3d p_OQ = X_WO.inverse() * part.p_WQ;
+    part.behind_tip = (p_OQ - b_O[i]).dot(b_O[i] - a_O[i]) >= 0.0;
   }
 
   // Kang §5.7.1: contacts of the hand on itself are disregarded — a part within tolerance whose
@@ -193,7 +209,7 @@ HandContacts CalcHandContacts(const HandModel& model, const HandJoints& q, const
         if (SegmentSegmentDistance(p_OS[k], p_OQ, a_O[j], b_O[j]) < r_j - 1e-4) part.on_hand = true;
       }
     }
-    part.touching = !part.on_hand;
+    part.touching = !part.on_hand && !part.behind_tip;
   }
 
   // Forces (Kang §5.7.1): measured per-finger magnitudes split over the finger's contacts along

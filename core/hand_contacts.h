@@ -54,7 +54,16 @@ struct HandPartProximity {
   /// Within tolerance, but the line from the part to p_WQ passes through another hand part: a
   /// hand-on-hand contact, discarded (Kang §5.7.1).
   bool on_hand = false;
-  bool touching = false;  ///< within tolerance and not on_hand: it is in `contacts`
+  /// A digit's segment next to the fingertip (fingers: the middle phalanx; the thumb: its
+  /// proximal phalanx) whose nearest approach to the object is its distal joint — the nearest
+  /// object point lies beyond the plane through that joint normal to the segment's axis — while
+  /// the distal segment is nearer: it reaches towards the object only through that joint, behind
+  /// the fingertip, and within tolerance makes no contact of its own (our reading of §5.7.1's
+  /// "invalid" contact points that "can be determined by analyzing the hand configuration";
+  /// docs/grasp-recognition.md "Contacts from the hand model"). Set for every such segment whose
+  /// exact distance was computed, within tolerance or not (the fingertip solver reads it).
+  bool behind_tip = false;
+  bool touching = false;  ///< within tolerance, neither on_hand nor behind_tip: it is in `contacts`
 };
 
 struct HandContacts {

@@ -192,5 +192,60 @@ TEST(HandContactsTest, PartsWithAClearLineToTheObjectAreNotHandOnHand) {
   for (int s = 0; s < 3; ++s) EXPECT_FALSE(c.parts[1 + s].on_hand) << s;
 }
 
+
+TEST(HandContactsTest, TheSegmentBehindAFingertipTouchingEndOnIsNoContact) {
+  // The index pointing straight down (MCP 90°, PIP and DIP straight) at a slab, its tip 1 mm
+  // above it: the middle phalanx comes within a 1.5 cm tolerance only at its distal joint, behind
+  // the tip, and makes no contact of its own; the tip does.
+  const HandModel model = HandModel::Make({});
+  HandJoints q = HandJoints::Zero();
+  q[kIndexMcp] = DegToRad(90);
+  const HandPose pose = model.CalcForwardKinematics(q);
+  const PosedSegment& middle = pose.segments[4];
+  const PosedSegment& distal = pose.segments[5];
+  const double tip_low = std::min(distal.p_HA.z(), distal.p_HB.z()) - distal.radius;
+  const CollisionObject slab = CollisionObject::Make(MakeBox(0.4, 0.4, 0.01), "slab");
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.translation() = Eigen::Vector3d(distal.p_HB.x(), distal.p_HB.y(), tip_low - 0.001 - 0.01);  // top 1 mm under the tip
+  HandContactParams params;
+  params.tolerance = 0.015;
+  const HandContacts c = CalcHandContacts(model, q, Eigen::Isometry3d::Identity(), slab, X_WO, params);
+  const HandPartProximity& m = c.parts[1 + 4];
+  const HandPartProximity& d = c.parts[1 + 5];
+  EXPECT_NEAR(d.distance, 0.001, 1e-6);
+  EXPECT_TRUE(d.touching);
+  // The middle's lowest point: its distal joint less its radius.
+  EXPECT_NEAR(m.distance, middle.p_HB.z() - middle.radius - (tip_low - 0.001), 1e-6);
+  EXPECT_LT(m.distance, params.tolerance);
+  EXPECT_TRUE(m.behind_tip);
+  EXPECT_FALSE(m.touching);
+  int index_contacts = 0;
+  for (const ContactPoint& k : c.contacts) index_contacts += k.finger == 2;
+  EXPECT_EQ(index_contacts, 1);
+  // Lying along an object (the flat hand on the slab, above) the middle phalanx's nearest approach
+  // is along its length: a contact.
+}
+
+// The synthetic fingertip grasps touch end-on: their middle phalanges stand within the 1 cm
+// tolerance behind the tips (core/grasp_synthesizer.h), so the contact web counts one contact per
+// finger.
+TEST(HandContactsTest, TheSyntheticFingertipGraspsHaveOneContactPerFinger) {
+  const HandModel model = HandModel::Make({});
+  for (SyntheticGraspKind kind : {SyntheticGraspKind::kTripod, SyntheticGraspKind::kPrismaticPrecision}) {
+    const SyntheticGrasp g = MakeSyntheticGrasp(model, kind);
+    const CollisionObject obj = CollisionObject::Make(g.mesh, "object");
+    const HandContacts c = CalcHandContacts(model, g.q, g.X_WH, obj, g.X_WO);
+    int behind = 0;
+    for (const HandPartProximity& p : c.parts) {
+      if (p.behind_tip && p.distance <= 0.01) ++behind;
+      if (p.touching) {
+        EXPECT_EQ(p.segment, 2) << SyntheticGraspKindName(kind) << " finger " << p.finger;
+      }
+    }
+    EXPECT_EQ(c.contacts.size(), kind == SyntheticGraspKind::kTripod ? 3u : 5u) << SyntheticGraspKindName(kind);
+    EXPECT_GE(behind, 1) << SyntheticGraspKindName(kind);
+  }
+}
+
 }  // namespace
 }  // namespace pbd

@@ -70,17 +70,12 @@ TEST(HandPoseAdjustmentTest, InjectedOrientationErrorsUpTo10DegreesAreUndone) {
     std::printf("[ report   ] hand-pose adjustment, %s: label recovered after %d of %d injected errors; worst residual "
                 "orientation error %.2f°; %d penetration-penalised results\n",
                 SyntheticGraspKindName(kind), recovered, trials, RadToDeg(worst_residual), penalised);
-    // Every one for the power grasps and the lateral pinch. The fingertip grasps' tips stand 3 mm
-    // off their object (beyond that the middle phalanges come within the 1 cm tolerance,
-    // core/grasp_synthesizer.h); the adjustment brings the tips nearer than that, their middle
-    // phalanges into the tolerance, and the grasp becomes a pinch: at least 6 of 8
-    // (docs/grasp-recognition.md "Hand-pose adjustment").
-    const bool fingertip = kind == SyntheticGraspKind::kTripod || kind == SyntheticGraspKind::kPrismaticPrecision;
-    if (!fingertip) {
-      EXPECT_EQ(recovered, trials) << SyntheticGraspKindName(kind);
-    } else {
-      EXPECT_GE(recovered, 6) << SyntheticGraspKindName(kind);
-    }
+    // Every one, for every kind. The fingertip grasps' tips touch end-on, 1.5 mm off (their middle
+    // phalanges within the 1 cm tolerance behind them, no contacts of their own:
+    // core/hand_contacts.h behind_tip); before that rule the tips stood 3 mm off to keep the middle
+    // phalanges beyond the tolerance, the adjustment brought them nearer, and the tripod came
+    // back 7/8, the prismatic 6/8 (docs/grasp-recognition.md "Hand-pose adjustment").
+    EXPECT_EQ(recovered, trials) << SyntheticGraspKindName(kind);
     // The cylinders fix the orientation (the sphere and the plates leave rotations that slide the
     // hand over them): the injected 5-10° come back to within a few degrees.
     const bool cylinder = kind == SyntheticGraspKind::kCylindricalPower || kind == SyntheticGraspKind::kCoalHammerType1 ||

@@ -46,17 +46,20 @@ TEST_F(Chapter8Test, RecognisesTheGraspsOfSection85) {
   EXPECT_EQ(peg.object.id, "peg");
   ASSERT_TRUE(receptacle.grasp.has_value());
   ASSERT_TRUE(peg.grasp.has_value());
-  // §8.5, first grasp: "Contact code is 011110 (no contact with palm and last finger)", VFs
-  // {0}{1}{2 3} in the thesis's 0-based fingers = {(1)(2)(34)}; non-volar, the contacts on a
-  // circle (disc fit far below the prismatic fit). Our capsule-surface contacts also count the
-  // index's middle phalanx after the §6.3.1 adjustment (N1 = 5, docs/segmentation.md
-  // "Synthesizer"), so the label is the composite disc grasp; without the adjustment it is the
-  // four-fingered disc grasp (below).
+  // §8.5, first grasp: "Contact code is 011110 (no contact with palm and last finger)", N0 = N1
+  // = 4, non-volar, the contacts on a circle (disc fit far below the prismatic fit): "FOUR-FINGERED
+  // DISC GRASP". After the §6.3.1 adjustment the index's middle phalanx comes within the 1 cm
+  // tolerance but only through its distal joint, behind the fingertip, so it is not a contact of
+  // its own (core/hand_contacts.h behind_tip); counted, it made the grasp a disc pinch (N1 = 5).
+  // The thesis's VFs are {0}{1}{2 3} (0-based) = {(1)(2)(34)}, C_eff 0.488; on our synthetic
+  // receptacle the index, middle and ring contacts are cohesive enough to form one VF.
   EXPECT_EQ(receptacle.grasp->contact_code, "011110");
   EXPECT_FALSE(receptacle.grasp->volar);
   EXPECT_EQ(receptacle.grasp->n0, 4);
-  EXPECT_EQ(FormatVirtualFingers(receptacle.grasp->best.vfs), "{(1)(2)(34)}");
-  EXPECT_EQ(receptacle.label.type, GraspType::kDiscPinch);
+  EXPECT_EQ(receptacle.grasp->n1, 4);
+  EXPECT_EQ(FormatVirtualFingers(receptacle.grasp->best.vfs), "{(1)(234)}");
+  EXPECT_EQ(receptacle.label.type, GraspType::kDiscPrecision);
+  EXPECT_EQ(GraspLabelName(receptacle.label), "FOUR-FINGERED DISC GRASP");
   // §8.5, second grasp: "Contact code is 111110 (no contact with palm)", N0 = N1 = 5, VFs
   // {0}{1 2 3 4} = {(1)(2345)}: "FIVE-FINGERED PRISMATIC GRASP".
   EXPECT_EQ(peg.grasp->contact_code, "111110");

@@ -36,24 +36,25 @@ std::vector<std::string> Texts(const render::ViewLegend& legend) {
   return out;
 }
 
-// §8.5: the receptacle's {(1)(2)(34)} — one entry per virtual finger in its colour, then the web's
-// strokes and the object; no palm entry (the palm does not touch).
+// The receptacle's {(1)(234)} (tests/sessions/chapter8_test.cc) — one entry per virtual finger in
+// its colour, then the web's strokes and the object; no palm entry (the palm does not touch).
 TEST(ViewLegendsTest, ContactWebLegendNamesEveryVirtualFinger) {
   const Fixture& f = Chapter8();
   const SubtaskResult& receptacle = f.results.subtasks.at(0);
   ASSERT_TRUE(receptacle.grasp.has_value());
-  ASSERT_EQ(receptacle.grasp->best.notation, "{(1)(2)(34)}");
+  ASSERT_EQ(receptacle.grasp->best.notation, "{(1)(234)}");
   const render::ViewLegend legend = MakeContactWebLegend(*receptacle.grasp, "receptacle");
-  EXPECT_EQ(legend.title, "Contact web \xC2\xB7 frame " + std::to_string(receptacle.grasp->frame) + " \xC2\xB7 {(1)(2)(34)}");
+  EXPECT_EQ(legend.title, "Contact web \xC2\xB7 frame " + std::to_string(receptacle.grasp->frame) + " \xC2\xB7 {(1)(234)}");
   EXPECT_EQ(legend.corner, render::LegendCorner::kAuto);
-  EXPECT_THAT(Texts(legend), ElementsAre("VF1: thumb", "VF2: index", "VF3: middle, ring", "contact web edges", "object normals",
+  EXPECT_THAT(Texts(legend), ElementsAre("VF1: thumb", "VF2: index, middle, ring", "contact web edges", "object normals",
                                          "hand (bone axes)", "receptacle"));
-  for (int k = 0; k < 3; ++k) EXPECT_EQ(legend.entries[static_cast<std::size_t>(k)].color, VirtualFingerColor(k));
+  for (int k = 0; k < 2; ++k) EXPECT_EQ(legend.entries[static_cast<std::size_t>(k)].color, VirtualFingerColor(k));
   // A palm contact adds the palm point, in its virtual finger's colour.
   GraspRecognition with_palm = *receptacle.grasp;
   with_palm.contacts.push_back(with_palm.contacts.front());
   with_palm.contacts.back().finger = 0;
   with_palm.contacts.back().segment = 0;
+  with_palm.best.vfs.push_back({{5}, 1.0});  // a third VF, so that the palm's is the fourth
   with_palm.best.vfs.push_back({{0}, 1.0});
   const render::ViewLegend palm = MakeContactWebLegend(with_palm, "receptacle");
   EXPECT_EQ(palm.entries.at(4).text, "palm's effective contact point");
