@@ -31,7 +31,7 @@ constexpr TypeInfo kTypes[] = {
 
 std::string FingeredPrefix(int n) {
   static const char* const kWords[] = {"ZERO", "ONE", "TWO", "THREE", "FOUR", "FIVE", "SIX"};
-  return (n >= 0 && n <= 6 ? std::string(kWords[n]) : std::to_string(n)) + "-FINGERED";
+  return (n >= 0 && n <= 6 ? std::string(kWords[n]) : std::to_string(n)) + "-FINGERED";  // n > 0 here
 }
 
 }  // namespace
@@ -69,8 +69,13 @@ std::string GraspLabelName(const GraspLabel& label) {
     case GraspType::kLateralPinch: return "LATERAL PINCH GRASP";
     case GraspType::kPrismaticPinch: return "PRISMATIC PINCH GRASP";
     case GraspType::kDiscPinch: return "DISC PINCH GRASP";
-    case GraspType::kPrismaticPrecision: return FingeredPrefix(label.n_fingers) + " PRISMATIC GRASP";
-    case GraspType::kDiscPrecision: return FingeredPrefix(label.n_fingers) + " DISC GRASP";
+    // Kang §8.5 "FIVE-FINGERED PRISMATIC GRASP"; no finger count known (an operator's label on a
+    // subtask without a recognised grasp, the label set offered for one): §6.3.3's "prismatic
+    // precision grasp".
+    case GraspType::kPrismaticPrecision:
+      return label.n_fingers > 0 ? FingeredPrefix(label.n_fingers) + " PRISMATIC GRASP" : "PRISMATIC PRECISION GRASP";
+    case GraspType::kDiscPrecision:
+      return label.n_fingers > 0 ? FingeredPrefix(label.n_fingers) + " DISC GRASP" : "DISC PRECISION GRASP";
     case GraspType::kTripod: return "TRIPOD GRASP";
   }
   return "UNKNOWN GRASP";

@@ -45,7 +45,8 @@ struct GraspLabel {
 };
 
 /// The thesis's printed name, e.g. "TYPE 2 'COAL-HAMMER' CYLINDRICAL GRASP",
-/// "FIVE-FINGERED PRISMATIC GRASP", "TRIPOD GRASP".
+/// "FIVE-FINGERED PRISMATIC GRASP", "TRIPOD GRASP"; an N-fingered precision label without a finger
+/// count (n_fingers <= 0) is "PRISMATIC PRECISION GRASP" or "DISC PRECISION GRASP".
 std::string GraspLabelName(const GraspLabel& label);
 /// Power grasp: every volar grasp and the lateral pinch (Kang §5.4.2); others are precision.
 bool IsPowerGrasp(GraspType type);

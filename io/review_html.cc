@@ -265,7 +265,7 @@ std::string WriteReviewHtml(const ReviewPage& page) {
       << page.num_frames - 2 << "\" value=\"" << st.grasp_frame << "\"></td><td><input type=\"number\" id=\"ungrasp-"
       << n << "\" min=\"1\" max=\"" << page.num_frames - 2 << "\" value=\"" << st.ungrasp_frame
       << "\"></td><td><select id=\"label-" << n << "\">";
-    for (const auto& [id, name] : page.labels) {
+    for (const auto& [id, name] : st.label_names.empty() ? page.labels : st.label_names) {
       s << "<option value=\"" << HtmlEscape(id) << "\"" << (id == st.label ? " selected" : "") << ">"
         << HtmlEscape(name) << "</option>";
     }

@@ -49,6 +49,9 @@ struct ReviewSubtaskSection {
   int grasp_frame = 0;
   int ungrasp_frame = 0;
   std::string label;               ///< GraspTypeId in force
+  /// The label set as this subtask would take it (an N-fingered precision label with its N
+  /// fingers in contact, e.g. "FOUR-FINGERED PRISMATIC GRASP"); empty: ReviewPage::labels.
+  std::vector<std::pair<std::string, std::string>> label_names;
   bool label_overridden = false;
   std::string object;              ///< grasped object id
 };
@@ -82,7 +85,9 @@ struct ReviewPage {
   // For the editor.
   int num_frames = 0;
   std::string base_digest;         ///< results digest the editor's export is bound to
-  std::vector<std::pair<std::string, std::string>> labels;  ///< (GraspTypeId, display name)
+  /// The label set the operator may choose from (GraspTypeId, display name); a subtask's own
+  /// names (ReviewSubtaskSection::label_names) take their place in its row when set.
+  std::vector<std::pair<std::string, std::string>> labels;
   std::vector<std::string> objects;                          ///< object ids of the recording
 };
 

@@ -441,6 +441,8 @@ ReviewResult WriteReviewReport(const std::filesystem::path& session_path, const 
     sec.grasp_frame = s.grasp_frame;
     sec.ungrasp_frame = s.ungrasp_frame;
     sec.label = GraspTypeId(s.label.type);
+    // An operator's label takes the recognised grasp's finger count (sessions/pipeline.cc).
+    for (GraspType t : AllGraspTypes()) sec.label_names.emplace_back(GraspTypeId(t), GraspLabelName({t, s.grasp ? s.grasp->n0 : 0}));
     sec.label_overridden = s.label_overridden;
     sec.object = s.object.id;
     const Breakpoint& bg = r.breakpoints[2 * (s.subtask - 1)];

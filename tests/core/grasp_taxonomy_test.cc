@@ -215,6 +215,11 @@ TEST(GraspTaxonomyTest, VolarCategoryByLargestTau) {
 
 TEST(GraspTaxonomyTest, LabelEnumerationRoundTrips) {
   EXPECT_EQ(AllGraspTypes().size(), 10u);
+  // Without a finger count (an operator's label on a subtask with no recognised grasp) the
+  // N-fingered precision labels read as §6.3.3 names them.
+  EXPECT_EQ(GraspLabelName({GraspType::kPrismaticPrecision, 0}), "PRISMATIC PRECISION GRASP");
+  EXPECT_EQ(GraspLabelName({GraspType::kDiscPrecision, 0}), "DISC PRECISION GRASP");
+  EXPECT_EQ(GraspLabelName({GraspType::kDiscPrecision, 3}), "THREE-FINGERED DISC GRASP");
   for (GraspType t : AllGraspTypes()) EXPECT_EQ(ParseGraspType(GraspTypeId(t), "s.json"), t);
   try {
     ParseGraspType("power", "s.json");

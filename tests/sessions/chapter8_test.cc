@@ -3,6 +3,8 @@
 // peg's five-fingered prismatic grasp (§8.5) — and the analysis recognises them; the translator
 // maps both onto every bundled hand and plans the whole task for the gripper.
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +15,7 @@
 #include "core/grasp_taxonomy.h"
 #include "core/robot_collision.h"
 #include "core/virtual_finger.h"
+#include "sessions/review.h"
 #include "sessions/translation.h"
 #include "sessions/workflow.h"
 #include "tests/test_support.h"
@@ -81,6 +84,26 @@ TEST_F(Chapter8Test, WithoutTheAdjustmentTheReceptacleIsTheFourFingeredDiscGrasp
   EXPECT_EQ(receptacle.grasp->n1, 4);
   EXPECT_EQ(GraspLabelName(receptacle.label), "FOUR-FINGERED DISC GRASP");
   EXPECT_EQ(GraspLabelName(s.results.subtasks[1].label), "FIVE-FINGERED PRISMATIC GRASP");
+}
+
+// The report's override editor offers each label as that subtask would take it: an N-fingered
+// precision label with the N fingers its grasp has in contact (never "ZERO-FINGERED").
+TEST_F(Chapter8Test, TheOverrideEditorNamesEachLabelWithTheSubtasksFingers) {
+  Analyze(true);
+  ReviewOptions options;
+  options.video = false;
+  const ReviewResult r = WriteReviewReport(session_, dir_ / "report", options);
+  std::ifstream in(r.index);
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto row = [&html](int subtask) {
+    const std::size_t begin = html.find("<select id=\"label-" + std::to_string(subtask) + "\">");
+    return begin == std::string::npos ? std::string() : html.substr(begin, html.find("</select>", begin) - begin);
+  };
+  EXPECT_THAT(row(1), ::testing::HasSubstr("<option value=\"disc_precision\" selected>FOUR-FINGERED DISC GRASP</option>"));
+  EXPECT_THAT(row(1), ::testing::HasSubstr("<option value=\"prismatic_precision\">FOUR-FINGERED PRISMATIC GRASP</option>"));
+  EXPECT_THAT(row(2), ::testing::HasSubstr("<option value=\"prismatic_precision\" selected>FIVE-FINGERED PRISMATIC GRASP</option>"));
+  EXPECT_THAT(row(2), ::testing::HasSubstr("<option value=\"tripod\">TRIPOD GRASP</option>"));
+  EXPECT_EQ(html.find("ZERO-FINGERED"), std::string::npos);
 }
 
 TEST_F(Chapter8Test, BothGraspsMapOntoEveryBundledHandAndTheGripperPlansTheTask) {
