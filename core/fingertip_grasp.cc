@@ -126,6 +126,8 @@ struct PoseTrial {
   bool penetrating = false;
   double support = std::numeric_limits<double>::infinity();  // lowest part above the support (m)
   double tip_excess = 0.0;       // a target digit's distal segment beyond the tolerance (m)
+  // The nearest segment behind a target tip (FingertipGraspParams::allow_behind_tip), m.
+  double behind_tip_min = std::numeric_limits<double>::infinity();
   double penalty = 0.0;          // 0: a grasp with every margin held
 };
 
@@ -186,7 +188,10 @@ class FingertipSearch {
         trial.penalty += mm2(std::max(0.0, part.distance - params_.tolerance)) + mm2(std::max(0.0, 0.0005 - part.distance));
         continue;
       }
-      if (params_.allow_behind_tip && part.behind_tip && is_target_[static_cast<size_t>(part.finger - 1)]) continue;
+      if (params_.allow_behind_tip && part.behind_tip && is_target_[static_cast<size_t>(part.finger - 1)]) {
+        trial.behind_tip_min = std::min(trial.behind_tip_min, part.distance);
+        continue;
+      }
       trial.penalty += mm2(std::max(0.0, wanted - part.distance));
       if (part.distance < trial.clearance) {
         trial.clearance = part.distance;
@@ -198,7 +203,8 @@ class FingertipSearch {
 
   bool Acceptable(const PoseTrial& t) const {
     return t.worst_tip_error <= params_.reach_tolerance && !t.penetrating && t.tip_excess <= 0.0 &&
-           t.support >= params_.support_clearance && t.clearance >= params_.tolerance + params_.margin;
+           t.support >= params_.support_clearance && t.clearance >= params_.tolerance + params_.margin &&
+           t.behind_tip_min > 2.0 * kTouchingDistance;
   }
 
  private:
@@ -324,6 +330,8 @@ FingertipGrasp SolveFingertipGrasp(const HandModel& model, const CollisionObject
       why = "the hand dips under the support";
     } else if (best.tip_excess > 0.0) {
       why = "a fingertip stays off the object";
+    } else if (!(best.behind_tip_min > 2.0 * kTouchingDistance)) {
+      why = "a segment behind a tip comes within " + FormatNumber(std::round(best.behind_tip_min * 10000) / 10) + " mm";
     } else {
       why = best.nearest + " comes within " + FormatNumber(std::round(best.clearance * 10000) / 10) + " mm";
     }

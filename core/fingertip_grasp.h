@@ -36,8 +36,9 @@ struct FingertipGraspParams {
   double margin = 0.002;
   /// A target digit's segment behind its tip (HandPartProximity::behind_tip: its nearest approach
   /// the distal joint, the tip nearer), which grasp recognition does not count as a contact, may
-  /// come within the tolerance. Lets a tip touch a surface end-on: its middle phalanx then stands
-  /// about 1 cm off (core/hand_contacts.h).
+  /// come within the tolerance, not within 2 mm (twice kTouchingDistance, where recognition counts
+  /// it after all). Lets a tip touch a surface end-on: its middle phalanx then stands about 1 cm
+  /// off (core/hand_contacts.h).
   bool allow_behind_tip = false;
   /// A digit reaches its point when its tip is within this of the target (m).
   double reach_tolerance = 0.0005;

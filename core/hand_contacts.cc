@@ -209,7 +209,7 @@ HandContacts CalcHandContacts(const HandModel& model, const HandJoints& q, const
         if (SegmentSegmentDistance(p_OS[k], p_OQ, a_O[j], b_O[j]) < r_j - 1e-4) part.on_hand = true;
       }
     }
-    part.touching = !part.on_hand && !part.behind_tip;
+    part.touching = !part.on_hand && !(part.behind_tip && part.distance > kTouchingDistance);
   }
 
   // Forces (Kang §5.7.1): measured per-finger magnitudes split over the finger's contacts along

@@ -17,6 +17,11 @@
 
 namespace pbd {
 
+/// Within this (m) a hand part touches by any measure — the distance at which the §7.7.3 wrapping
+/// of the synthetic grasps stops a joint (GraspSynthesisParams::contact_clearance) — so that a
+/// segment behind its fingertip this near is a contact all the same (HandPartProximity::behind_tip).
+inline constexpr double kTouchingDistance = 0.001;
+
 /// Hand parts in contact order: 0 the palm (its convex pieces), then segment s of digit f (1 thumb
 /// .. 5 little) at 1 + (f - 1) * 3 + s — the HandPose::segments order shifted by one.
 inline constexpr int kNumHandParts = 1 + kNumSegments;
@@ -58,12 +63,14 @@ struct HandPartProximity {
   /// proximal phalanx) whose nearest approach to the object is its distal joint — the nearest
   /// object point lies beyond the plane through that joint normal to the segment's axis — while
   /// the distal segment is nearer: it reaches towards the object only through that joint, behind
-  /// the fingertip, and within tolerance makes no contact of its own (our reading of §5.7.1's
-  /// "invalid" contact points that "can be determined by analyzing the hand configuration";
-  /// docs/grasp-recognition.md "Contacts from the hand model"). Set for every such segment whose
-  /// exact distance was computed, within tolerance or not (the fingertip solver reads it).
+  /// the fingertip, and within tolerance makes no contact of its own — unless within
+  /// kTouchingDistance, where it touches all the same (a finger lying along a face, tilted tip
+  /// down). Our reading of §5.7.1's "invalid" contact points that "can be determined by analyzing
+  /// the hand configuration" (docs/grasp-recognition.md "Contacts from the hand model"). Set for
+  /// every such segment whose exact distance was computed, at any distance (the fingertip solver
+  /// reads it).
   bool behind_tip = false;
-  bool touching = false;  ///< within tolerance, neither on_hand nor behind_tip: it is in `contacts`
+  bool touching = false;  ///< within tolerance, not on_hand, not behind_tip (beyond 1 mm): in `contacts`
 };
 
 struct HandContacts {

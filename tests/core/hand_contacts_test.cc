@@ -223,7 +223,22 @@ TEST(HandContactsTest, TheSegmentBehindAFingertipTouchingEndOnIsNoContact) {
   for (const ContactPoint& k : c.contacts) index_contacts += k.finger == 2;
   EXPECT_EQ(index_contacts, 1);
   // Lying along an object (the flat hand on the slab, above) the middle phalanx's nearest approach
-  // is along its length: a contact.
+  // is along its length: a contact. Tilted tip down by 6°, the straight finger's middle phalanx
+  // meets the slab at its distal joint, behind the nearer tip — but within 1 mm, where it touches
+  // by any measure (kTouchingDistance): a contact all the same.
+  const HandJoints flat = HandJoints::Zero();
+  const HandPose flat_pose = model.CalcForwardKinematics(flat);
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+  X_WH.linear() = Eigen::AngleAxisd(DegToRad(6), Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const PosedSegment& flat_distal = flat_pose.segments[5];
+  const Eigen::Vector3d tip_W = X_WH * flat_distal.p_HB;
+  X_WO.translation() = Eigen::Vector3d(tip_W.x(), tip_W.y(), tip_W.z() - flat_distal.radius - 0.0002 - 0.01);
+  const HandContacts tilted = CalcHandContacts(model, flat, X_WH, slab, X_WO);
+  const HandPartProximity& tm = tilted.parts[1 + 4];
+  EXPECT_LT(tilted.parts[1 + 5].distance, tm.distance);
+  EXPECT_LT(tm.distance, kTouchingDistance);
+  EXPECT_TRUE(tm.behind_tip);
+  EXPECT_TRUE(tm.touching);
 }
 
 // The synthetic fingertip grasps touch end-on: their middle phalanges stand within the 1 cm
