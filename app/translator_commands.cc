@@ -91,12 +91,19 @@ int RunTranslatorCommand(const TranslatorCommands& c) {
   const TaskTranslation t = TranslateTask(*robot, inputs, stored.session.results);
   std::cout << "robot: " << t.arm_name << " + " << t.hand_name << (robot->closed_form_ik() ? " (closed-form arm IK)" : " (numerical arm IK)")
             << "\n";
+  // Manipulability √det(JJᵀ) spans many decades (12 contact rows of metre-scale entries: ~1e-14),
+  // and is 0 when the contact rows outnumber the joints: three significant digits, not a fixed point.
+  const auto FormatSignificant = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", v);
+    return std::string(text);
+  };
   for (const SubtaskTranslation& st : t.subtasks) {
     std::cout << "subtask " << st.subtask << ": " << st.grasp_label << " on '" << st.object_id << "' → "
               << RobotGraspKindName(st.grasp.kind) << " grasp, ";
     if (st.grasp.feasible) {
       std::cout << st.grasp.contacts.size() << " contacts, ε " << FormatFixed(st.grasp.quality.epsilon, 3) << ", manipulability "
-                << FormatFixed(st.grasp.quality.manipulability, 5) << ", penetration " << FormatFixed(st.grasp.max_penetration * 1000, 2)
+                << FormatSignificant(st.grasp.quality.manipulability) << ", penetration " << FormatFixed(st.grasp.max_penetration * 1000, 2)
                 << " mm";
     } else {
       std::cout << "infeasible: " << st.grasp.reason;

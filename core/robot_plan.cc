@@ -90,6 +90,15 @@ class Planner {
       max_repulsion_ = 0;
       checked_ = 0;
       try {
+        // The start itself (the plan has nothing else to check it against).
+        if (states.size() == 1) {
+          const double c = Clearance(states.front());
+          if (c < params_.min_clearance) {
+            char mm[32];
+            std::snprintf(mm, sizeof mm, "%.1f", c * 1000.0);
+            throw SubtaskFailure(std::string("collision at the start configuration (clearance ") + mm + " mm)");
+          }
+        }
         PlanSubtask(sub, &states, &skills);
         CheckSegment(states, first_new);
         summary.feasible = true;
@@ -335,15 +344,21 @@ class Planner {
     prev_ungrasp_ = u;
   }
 
-  // Via states from states->back() towards `to` (not included): the hand raised to transit_height
-  // above the higher of the two poses, first over where it is, then over where it goes (half that
-  // height where the arm cannot reach it; none when neither is reachable or the two poses are
-  // within transit_height of each other).
+  // Via states from states->back() towards `to` (not included), the first of these whose segments
+  // (from → vias → to) are all clear: (1) the hand raised to transit_height above the higher of the
+  // two poses, first over where it is, then over where it goes, (2) the same at half that height,
+  // (3) in joint space, the arm folded to its home posture where it is (the waist, joint 0, kept),
+  // the waist turned there to the target's, then down to it. When the poses are within
+  // transit_height of each other, none. When no candidate is clear, the first that exists (the
+  // collision is then reported by CheckSegment), or none.
   void AppendTransit(const PlanState& to, int subtask, std::vector<PlanState>* states) {
     const PlanState from = states->back();
     const Eigen::Isometry3d X_from = CalcHandBasePose(system_, from.q_arm);
     const Eigen::Isometry3d X_to = CalcHandBasePose(system_, to.q_arm);
     if ((X_from.translation() - X_to.translation()).norm() <= params_.transit_height) return;
+    // The candidates' via states; an empty list is the direct move.
+    std::vector<std::vector<Eigen::VectorXd>> candidates;
+    std::optional<Eigen::VectorXd> q_over_first;  // over the target, at the first height it is reachable
     const double top = std::max(X_from.translation().z(), X_to.translation().z());
     for (const double height : {params_.transit_height, 0.5 * params_.transit_height}) {
       Eigen::Isometry3d X_up = X_from;
@@ -352,22 +367,48 @@ class Planner {
       X_over.translation().z() = top + height;
       const std::optional<Eigen::VectorXd> q_up = SolveArm(X_up, from.q_arm);
       const std::optional<Eigen::VectorXd> q_over = SolveArm(X_over, to.q_arm);
-      if (!q_up || !q_over) continue;
-      PlanState via = from;
-      via.subtask = subtask;
-      via.phase = "pregrasp";
-      via.frame = -1;
-      via.holding = false;
-      via.after_skill = false;
-      via.nominal_dt = 0;  // the velocity limits set the time
-      via.q_hand = to.q_hand;
-      via.q_arm = *q_up;
-      states->push_back(via);
-      via.q_arm = *q_over;
-      via.scene_frame = to.scene_frame;
-      states->push_back(via);
-      return;
+      if (q_over && !q_over_first) q_over_first = q_over;
+      if (q_up && q_over) candidates.push_back({*q_up, *q_over});
     }
+    candidates.emplace_back();  // direct
+    if (system_.q_arm_home.size() == from.q_arm.size() && from.q_arm.size() > 1) {
+      Eigen::VectorXd fold_here = system_.q_arm_home, fold_there = system_.q_arm_home;
+      fold_here[0] = from.q_arm[0];
+      fold_there[0] = to.q_arm[0];
+      candidates.push_back({fold_here, fold_there});
+      if (q_over_first) candidates.push_back({fold_here, fold_there, *q_over_first});
+    }
+    PlanState via = from;
+    via.subtask = subtask;
+    via.phase = "pregrasp";
+    via.frame = -1;
+    via.holding = false;
+    via.after_skill = false;
+    via.nominal_dt = 0;  // the velocity limits set the time
+    via.q_hand = to.q_hand;
+    const auto states_of = [&](const std::vector<Eigen::VectorXd>& qs) {
+      std::vector<PlanState> out(qs.size(), via);
+      for (std::size_t k = 0; k < qs.size(); ++k) out[k].q_arm = qs[k];
+      if (!out.empty()) out.back().scene_frame = to.scene_frame;
+      return out;
+    };
+    // The summary's smallest clearance is the chosen path's (CheckSegment checks it again), not a
+    // rejected candidate's. None clear: the first (the collision is reported by CheckSegment).
+    const double min_before = min_clearance_;
+    std::vector<PlanState> chosen = states_of(candidates.front());
+    for (const std::vector<Eigen::VectorXd>& qs : candidates) {
+      std::vector<PlanState> c = states_of(qs);
+      c.push_back(to);
+      bool clear = SegmentClearance(from, c.front()) >= params_.min_clearance;
+      for (std::size_t k = 1; clear && k < c.size(); ++k) clear = SegmentClearance(c[k - 1], c[k]) >= params_.min_clearance;
+      if (clear) {
+        c.pop_back();
+        chosen = std::move(c);
+        break;
+      }
+    }
+    min_clearance_ = min_before;
+    states->insert(states->end(), chosen.begin(), chosen.end());
   }
 
   // Kang §7.5: the smallest clearance between two states at a resolution of check_step /

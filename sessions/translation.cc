@@ -756,15 +756,19 @@ TaskTranslation TranslateTask(const RobotSystem& robot, const PipelineInputs& in
   for (std::size_t attempt = 0; attempt < std::min(kMaxPlanAttempts, candidates.size()); ++attempt) {
     const Candidate& c = candidates[attempt];
     ArmHandSystem system = robot.MakeArmHandSystem(c.X_WA, c.mount);
-    // The start ("ready") configuration: the hand 0.25 m above the first grasp, its orientation.
-    Eigen::Isometry3d X_WB_ready = plan_input.subtasks.front().grasp.X_WB;
-    X_WB_ready.translation().z() += 0.25;
-    // Solved near the first grasp's configuration, so the start is on the grasp's IK branch.
+    // The start ("ready") configuration: the hand 0.25 m above the first grasp, its orientation —
+    // or, where the arm cannot reach that, the highest of 0.20, 0.15, 0.10 m it can (else the arm's
+    // home). Solved near the first grasp's configuration, so the start is on the grasp's IK branch.
     if (const std::optional<Eigen::VectorXd> q_grasp = system.ik(
             c.X_WA.inverse() * plan_input.subtasks.front().grasp.X_WB * system.X_FB.inverse(), system.q_arm_home)) {
-      if (const std::optional<Eigen::VectorXd> ready =
-              system.ik(c.X_WA.inverse() * X_WB_ready * system.X_FB.inverse(), *q_grasp)) {
-        system.q_arm_home = *ready;
+      for (const double height : {0.25, 0.20, 0.15, 0.10}) {
+        Eigen::Isometry3d X_WB_ready = plan_input.subtasks.front().grasp.X_WB;
+        X_WB_ready.translation().z() += height;
+        if (const std::optional<Eigen::VectorXd> ready =
+                system.ik(c.X_WA.inverse() * X_WB_ready * system.X_FB.inverse(), *q_grasp)) {
+          system.q_arm_home = *ready;
+          break;
+        }
       }
     }
     SceneClearance scene(robot, system, demo, inputs, table_z);

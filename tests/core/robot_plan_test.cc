@@ -321,6 +321,36 @@ TEST_F(RobotPlanTest, CollidingHumanWaypointIsRepulsedAlongTheApproach) {
   EXPECT_THAT(dropped.reason, HasSubstr("subtask 1: collision in the pregrasp"));
 }
 
+// The transit from the start to the human's path (docs/translator.md "Arm motion"): of the lifted
+// moves (15 cm, then 7.5 cm over the higher pose), the direct move and the fold through the home
+// posture, the first whose segments are clear. A ceiling 10 cm above the start (z slide 0.8 m)
+// rules out the 15 cm lift (0.95 m): the 7.5 cm one serves; at 5 cm neither lift does, the direct
+// move serves. Before, the 15 cm lift was taken whatever it met.
+TEST_F(RobotPlanTest, TheTransitTakesTheFirstClearOfItsCandidateMoves) {
+  for (const double ceiling : {0.9, 0.85}) {
+    const ClearanceFunction below = [ceiling](const Eigen::VectorXd& q, const Eigen::VectorXd&, int, bool, Eigen::Vector3d*) {
+      return ceiling - q[2];
+    };
+    const RobotPlan plan = PlanRobotTask(system_, input_, below);
+    ASSERT_TRUE(plan.feasible) << "ceiling " << ceiling << ": " << plan.reason;
+    double highest = 0;
+    for (const TrajectoryPoint& p : plan.points) highest = std::max(highest, p.q_arm[2]);
+    EXPECT_LE(highest, ceiling) << ceiling;
+    // 0.9: the 7.5 cm lift over the start (0.8 m) reaches 0.875 m; 0.85: no lift, the start is the highest.
+    EXPECT_NEAR(highest, ceiling == 0.9 ? 0.875 : 0.8, 1e-9) << ceiling;
+  }
+}
+
+// A start configuration inside an obstacle is reported as such, not as a collision later on.
+TEST_F(RobotPlanTest, AStartInCollisionIsNamed) {
+  const ClearanceFunction above = [](const Eigen::VectorXd& q, const Eigen::VectorXd&, int, bool, Eigen::Vector3d*) {
+    return q[2] - 0.85;
+  };
+  const RobotPlan plan = PlanRobotTask(system_, input_, above);
+  EXPECT_FALSE(plan.feasible);
+  EXPECT_EQ(plan.reason, "subtask 1: collision at the start configuration (clearance -50.0 mm)");
+}
+
 TEST_F(RobotPlanTest, BadInputIsAnError) {
   PlanInput bad = input_;
   bad.subtasks[0].ungrasp_frame = 10;

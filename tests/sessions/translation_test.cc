@@ -135,6 +135,29 @@ TEST_F(TranslationTest, ThePowerGraspLevelsItsPalmWhenTheTableIsInTheFingersWay)
   EXPECT_TRUE(t.plan.feasible) << t.plan.reason;
 }
 
+// An operator's arm base beside the table (0.8, 0, 0.3 m): the arm cannot put the hand 25 cm
+// above the grasp there, so the start is the highest of 20, 15, 10 cm it can (docs/translator.md
+// "Arm motion"); before, the start fell back to the arm's home posture, its hand 0.62 m down
+// through the table, and the plan failed with a collision "in the pregrasp".
+TEST_F(TranslationTest, AManualArmBaseStartsFromTheHighestReadyPoseItReaches) {
+  Analyze(true);
+  RobotSystemOptions options;
+  options.hand = "utah_mit_hand";
+  Eigen::Isometry3d X_WA = Eigen::Isometry3d::Identity();
+  X_WA.translation() = Eigen::Vector3d(0.8, 0.0, 0.3);
+  options.X_WA = X_WA;
+  const std::unique_ptr<RobotSystem> robot = RobotSystem::Load(options);
+  const TaskTranslation t = TranslateSession(session_, *robot);
+  ASSERT_TRUE(t.plan.feasible) << t.plan.reason;
+  EXPECT_TRUE(t.X_WA.translation().isApprox(X_WA.translation()));
+  ASSERT_EQ(t.subtasks.size(), 1u);
+  const ArmHandSystem system = robot->MakeArmHandSystem(t.X_WA, t.mount_index);
+  const double above = CalcHandBasePose(system, t.plan.points.front().q_arm).translation().z() -
+                       t.subtasks[0].grasp.X_WB.translation().z();
+  EXPECT_GE(above, 0.10 - 1e-6);
+  EXPECT_LE(above, 0.20 + 1e-6);
+}
+
 TEST_F(TranslationTest, CylinderPowerGraspMapsOntoTheUtahMitHandAndEmits) {
   RobotTarget utah;
   utah.hand = "utah_mit_hand";
