@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <set>
 
 #include "core/demonstration.h"
 #include "core/error.h"
@@ -396,18 +397,27 @@ class Planner {
     // rejected candidate's. None clear: the first (the collision is reported by CheckSegment).
     const double min_before = min_clearance_;
     std::vector<PlanState> chosen = states_of(candidates.front());
+    double chosen_lowest = std::numeric_limits<double>::infinity();
+    bool found = false;
     for (const std::vector<Eigen::VectorXd>& qs : candidates) {
       std::vector<PlanState> c = states_of(qs);
       c.push_back(to);
-      bool clear = SegmentClearance(from, c.front()) >= params_.min_clearance;
-      for (std::size_t k = 1; clear && k < c.size(); ++k) clear = SegmentClearance(c[k - 1], c[k]) >= params_.min_clearance;
-      if (clear) {
+      double lowest = SegmentClearance(from, c.front());
+      for (std::size_t k = 1; lowest >= params_.min_clearance && k < c.size(); ++k) {
+        lowest = std::min(lowest, SegmentClearance(c[k - 1], c[k]));
+      }
+      if (lowest >= params_.min_clearance) {
         c.pop_back();
         chosen = std::move(c);
+        chosen_lowest = lowest;
+        found = true;
         break;
       }
     }
-    min_clearance_ = min_before;
+    min_clearance_ = std::min(min_before, chosen_lowest);
+    if (found) {
+      for (std::size_t k = 0; k <= chosen.size(); ++k) checked_segments_.insert(states->size() + k);
+    }
     states->insert(states->end(), chosen.begin(), chosen.end());
   }
 
@@ -446,6 +456,7 @@ class Planner {
     for (std::size_t k = std::max<std::size_t>(first, 1); k < states.size(); ++k) {
       const PlanState& b = states[k];
       if (b.after_skill) continue;  // the skill moves the robot between these states
+      if (checked_segments_.count(k) != 0) continue;  // a transit's move, checked when chosen
       const double c = SegmentClearance(states[k - 1], b);
       if (c < params_.min_clearance) {
         char mm[32];
@@ -505,6 +516,8 @@ class Planner {
   const PlanParams& params_;
   int prev_ungrasp_ = -1;
   double min_clearance_ = 0;
+  // Indices k of states whose segment from state k − 1 was found clear when chosen (a transit).
+  std::set<std::size_t> checked_segments_;
   double max_repulsion_ = 0;
   int checked_ = 0;
 };
