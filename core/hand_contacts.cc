@@ -179,9 +179,9 @@ HandContacts CalcHandContacts(const HandModel& model, const HandJoints& q, const
 
   // The segment behind a fingertip (HandPartProximity::behind_tip): its nearest approach is its
   // distal joint — the object point nearest it lies beyond the plane through that joint normal to
-  // its axis — and the distal segment is nearer. A touching fingertip end-on keeps its middle phalanx one distal
-  // length less one middle radius (about 1 cm, the tolerance itself) from the surface; wrapped
-  // round an object the segment's nearest approach lies along its length.
+  // its axis — and the distal segment is nearer. A touching fingertip end-on keeps its middle
+  // phalanx one distal length less one middle radius (about 1 cm, the tolerance itself) from the
+  // surface; wrapped round an object the segment's nearest approach lies along its length.
   for (int i = 0; i < kNumSegments; ++i) {
     if (pose.segments[i].index != 1) continue;
     HandPartProximity& part = out.parts[i + 1];

@@ -348,10 +348,12 @@ class Planner {
   // Via states from states->back() towards `to` (not included), the first of these whose segments
   // (from → vias → to) are all clear: (1) the hand raised to transit_height above the higher of the
   // two poses, first over where it is, then over where it goes, (2) the same at half that height,
-  // (3) in joint space, the arm folded to its home posture where it is (the waist, joint 0, kept),
-  // the waist turned there to the target's, then down to it. When the poses are within
-  // transit_height of each other, none. When no candidate is clear, the first that exists (the
-  // collision is then reported by CheckSegment), or none.
+  // (3) none (the direct move), (4) in joint space, the arm folded to its home posture where it is
+  // (the waist, joint 0, kept), the waist turned there to the target's, then down to it, (5) the
+  // same by way of the pose over the target. When the poses are within transit_height of each
+  // other, none. When no candidate is clear, the first (the collision is then reported by
+  // CheckSegment). A clear choice's segments, up to the state the caller appends next (`to`), are
+  // recorded in checked_segments_ and not checked again.
   void AppendTransit(const PlanState& to, int subtask, std::vector<PlanState>* states) {
     const PlanState from = states->back();
     const Eigen::Isometry3d X_from = CalcHandBasePose(system_, from.q_arm);
@@ -393,8 +395,7 @@ class Planner {
       if (!out.empty()) out.back().scene_frame = to.scene_frame;
       return out;
     };
-    // The summary's smallest clearance is the chosen path's (CheckSegment checks it again), not a
-    // rejected candidate's. None clear: the first (the collision is reported by CheckSegment).
+    // The summary's smallest clearance is the chosen path's, not a rejected candidate's.
     const double min_before = min_clearance_;
     std::vector<PlanState> chosen = states_of(candidates.front());
     double chosen_lowest = std::numeric_limits<double>::infinity();
