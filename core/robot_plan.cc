@@ -93,7 +93,9 @@ class Planner {
       try {
         // The start itself (the plan has nothing else to check it against).
         if (states.size() == 1) {
+          recording_ = true;
           const double c = Clearance(states.front());
+          recording_ = false;
           if (c < params_.min_clearance) {
             char mm[32];
             std::snprintf(mm, sizeof mm, "%.1f", c * 1000.0);
@@ -101,9 +103,12 @@ class Planner {
           }
         }
         PlanSubtask(sub, &states, &skills);
+        recording_ = true;
         CheckSegment(states, first_new);
+        recording_ = false;
         summary.feasible = true;
       } catch (const SubtaskFailure& failure) {
+        recording_ = false;
         summary.feasible = false;
         summary.reason = failure.reason();
       }
@@ -149,7 +154,7 @@ class Planner {
     Eigen::Vector3d away = Eigen::Vector3d::Zero();
     const double c = clearance_(s.q_arm, s.q_hand, s.scene_frame, s.holding, &away);
     if (away_W != nullptr) *away_W = away;
-    min_clearance_ = std::min(min_clearance_, c);
+    if (recording_) min_clearance_ = std::min(min_clearance_, c);
     return c;
   }
 
@@ -395,8 +400,6 @@ class Planner {
       if (!out.empty()) out.back().scene_frame = to.scene_frame;
       return out;
     };
-    // The summary's smallest clearance is the chosen path's, not a rejected candidate's.
-    const double min_before = min_clearance_;
     std::vector<PlanState> chosen = states_of(candidates.front());
     double chosen_lowest = std::numeric_limits<double>::infinity();
     bool found = false;
@@ -415,7 +418,8 @@ class Planner {
         break;
       }
     }
-    min_clearance_ = std::min(min_before, chosen_lowest);
+    // CheckSegment skips a clear choice: its smallest clearance goes into the summary here.
+    if (found) min_clearance_ = std::min(min_clearance_, chosen_lowest);
     if (found) {
       for (std::size_t k = 0; k <= chosen.size(); ++k) checked_segments_.insert(states->size() + k);
     }
@@ -517,6 +521,9 @@ class Planner {
   const PlanParams& params_;
   int prev_ungrasp_ = -1;
   double min_clearance_ = 0;
+  // Clearance() records into min_clearance_ only while the trajectory itself is checked (the start,
+  // CheckSegment), not for the repulsion's and the transit's trial states.
+  bool recording_ = false;
   // Indices k of states whose segment from state k − 1 was found clear when chosen (a transit).
   std::set<std::size_t> checked_segments_;
   double max_repulsion_ = 0;

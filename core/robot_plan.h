@@ -128,7 +128,9 @@ struct SubtaskPlanSummary {
   int subtask = 0;
   bool feasible = false;
   std::string reason;           ///< one line when infeasible
-  double min_clearance = 0;     ///< m over its checked states (holding excluded for the grasped object)
+  /// m over its trajectory's checked states (holding excluded for the grasped object); not the
+  /// trial states the repulsion and the transit rejected
+  double min_clearance = 0;
   double max_repulsion = 0;     ///< m applied to human-path waypoints
   int checked_states = 0;
 };

@@ -311,6 +311,9 @@ TEST_F(RobotPlanTest, CollidingHumanWaypointIsRepulsedAlongTheApproach) {
     }
   }
   EXPECT_EQ(pushed, 2);
+  // The summary's smallest clearance is the trajectory's, not that of the positions the repulsion
+  // tried and rejected (it read -2 mm before 2026-12-22).
+  EXPECT_NEAR(plan.subtasks[0].min_clearance, 0.05, 1e-12);
   // Beyond 10 cm the waypoint is dropped rather than kept colliding.
   ClearanceFunction wall = [](const Eigen::VectorXd& q, const Eigen::VectorXd&, int, bool, Eigen::Vector3d*) {
     if (q[0] > 0.33 && q[0] < 0.35) return -0.002;
